@@ -13,6 +13,7 @@ which velocity and acceleration are finite differences.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,7 +89,8 @@ def spawn_pedestrians(
     ego = np.asarray(ego_xy, dtype=np.float64)
     lo_x, hi_x = min(ego[0], target[0]) - 4.0, max(ego[0], target[0]) + 4.0
     near = [
-        w for w in scene.crossings
+        w
+        for w in scene.crossings
         if lo_x <= w.start[0] <= hi_x and abs((w.start[1] + w.end[1]) / 2 - (ego[1] + target[1]) / 2) < 12.0
     ] or list(scene.crossings)
     alongs = [
@@ -97,7 +99,9 @@ def spawn_pedestrians(
     peds = []
     for _ in range(n):
         crossing = rng.random() < crossing_share
-        walk: Walkway = near[int(rng.integers(len(near)))] if crossing else alongs[int(rng.integers(len(alongs)))]
+        walk: Walkway = (
+            near[int(rng.integers(len(near)))] if crossing else alongs[int(rng.integers(len(alongs)))]
+        )
         a, b = np.array(walk.start, dtype=np.float64), np.array(walk.end, dtype=np.float64)
         if not crossing:
             # Walk a 10-25 m stretch of the walkway that passes near the action.
@@ -126,16 +130,19 @@ def spawn_pedestrians(
     return peds
 
 
-def step_pedestrian(ped: Pedestrian, t: float, dt: float, blocked) -> None:
+def step_pedestrian(
+    ped: Pedestrian, t: float, dt: float, touching: Callable[[np.ndarray], bool], ego_stopped: bool
+) -> None:
     """Advance one pedestrian by ``dt`` at world time ``t`` (in place).
 
-    ``blocked(position) -> bool`` says whether a position would touch a car that is standing still; the walker
-    waits there instead, and turns back after ``max_wait`` seconds.
+    ``touching(position)`` says whether a walker at ``position`` would touch the ego car. A walker does not appear
+    on top of the car, and does not walk into it while it stands still (``ego_stopped``): it waits, and turns back
+    after ``max_wait`` seconds. It does walk into a moving car.
     """
     if ped.done:
         return
     if not ped.active:
-        if t + 1e-9 < ped.start_time or blocked(ped.position):
+        if t + 1e-9 < ped.start_time or touching(ped.position):
             return
         ped.active = True
     if ped.behaviour == "pause" and ped.paused < ped.pause_duration and ped.direction > 0:
@@ -143,7 +150,7 @@ def step_pedestrian(ped: Pedestrian, t: float, dt: float, blocked) -> None:
             ped.paused += dt
             return
     new_progress, new_pos = ped.proposed_position(dt)
-    if blocked(new_pos):
+    if ego_stopped and touching(new_pos):
         ped.waited += dt
         if ped.waited >= ped.max_wait:
             ped.direction = -ped.direction
@@ -151,7 +158,7 @@ def step_pedestrian(ped: Pedestrian, t: float, dt: float, blocked) -> None:
         return
     ped.waited = 0.0
     ped.progress = new_progress
-    if ped.progress >= ped.length or ped.progress <= 0.0 and ped.direction < 0:
+    if ped.progress >= ped.length or (ped.progress <= 0.0 and ped.direction < 0):
         ped.done = True
         ped.active = False
 
@@ -196,7 +203,9 @@ class PedestrianTracker:
         both = self.present[:, 1:] & self.present[:, :-1]
         # Velocities in the world frame, then rotated: the ego's own motion must not leak into pedestrian velocity.
         vel_w = np.zeros_like(self.positions)
-        vel_w[:, 1:] = np.where(both[..., None], (self.positions[:, 1:] - self.positions[:, :-1]) / self.dt, 0.0)
+        vel_w[:, 1:] = np.where(
+            both[..., None], (self.positions[:, 1:] - self.positions[:, :-1]) / self.dt, 0.0
+        )
         vel = vel_w @ rot.T
         three = both[:, 1:] & both[:, :-1]
         acc_w = np.zeros_like(self.positions)

@@ -43,7 +43,9 @@ class CameraSpec:
         """3x3 rotation taking camera-frame vectors to the ego frame."""
         yaw, pitch = math.radians(self.yaw_deg), math.radians(self.pitch_deg)
         # Optical axis (camera z), camera x (right) and camera y (down) expressed in the ego frame.
-        forward = np.array([math.cos(pitch) * math.cos(yaw), math.cos(pitch) * math.sin(yaw), math.sin(pitch)])
+        forward = np.array(
+            [math.cos(pitch) * math.cos(yaw), math.cos(pitch) * math.sin(yaw), math.sin(pitch)]
+        )
         right = np.array([math.sin(yaw), -math.cos(yaw), 0.0])
         down = np.cross(forward, right)
         return np.stack([right, down, forward], axis=1)
@@ -74,7 +76,9 @@ def rig_extrinsics(rig: tuple[CameraSpec, ...] = DEFAULT_RIG) -> np.ndarray:
     return np.stack([c.extrinsics() for c in rig])
 
 
-def project_ego_points(cam: CameraSpec, points_ego: np.ndarray, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
+def project_ego_points(
+    cam: CameraSpec, points_ego: np.ndarray, width: int, height: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Project ego-frame points (N, 3) to pixels.
 
     Returns:

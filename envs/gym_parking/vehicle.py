@@ -87,9 +87,7 @@ def wrap_angle(a: float | np.ndarray) -> float | np.ndarray:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def longitudinal_accel(
-    speed: float, gear: int, throttle_brake: float, params: VehicleParams
-) -> float:
+def longitudinal_accel(speed: float, gear: int, throttle_brake: float, params: VehicleParams) -> float:
     """Commanded acceleration (signed, along the heading) for one signed throttle/brake input.
 
     ``throttle_brake`` > 0 pushes the car in the direction of its gear; < 0 brakes towards standstill; 0 coasts.
