@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from .features import MAX_PEDESTRIANS, PED_FEATURES, PED_HISTORY
 from .layout import LayoutOptions, Scene, make_scene, sample_start, split_slots
 from .pedestrians import PedestrianTracker, spawn_pedestrians, step_pedestrian
 from .rig import BEV_CLASSES, CAMERA_NAMES, DEFAULT_RIG, BevSpec
@@ -102,8 +103,8 @@ class ParkingEnv(gym.Env):
         bev: bool = False,
         bev_range: float = 10.0,
         bev_resolution: float = 0.1,
-        max_pedestrians: int = 4,
-        pedestrian_history: int = 10,
+        max_pedestrians: int = MAX_PEDESTRIANS,
+        pedestrian_history: int = PED_HISTORY,
         slot_split: str = "all",
         occupancy: tuple[float, float] = (0.3, 0.9),
         start_distance: tuple[float, float] = (4.0, 10.0),
@@ -170,7 +171,7 @@ class ParkingEnv(gym.Env):
         obs["agent_pos"] = spaces.Box(-np.inf, np.inf, (4,), dtype=np.float32)
         obs["goal"] = spaces.Box(-np.inf, np.inf, (3,), dtype=np.float32)
         obs["pedestrians"] = spaces.Box(
-            -np.inf, np.inf, (max_pedestrians, pedestrian_history, 7), dtype=np.float32
+            -np.inf, np.inf, (max_pedestrians, pedestrian_history, PED_FEATURES), dtype=np.float32
         )
         if depth:
             obs["depth"] = spaces.Box(0.0, np.inf, (len(CAMERA_NAMES), h, w), dtype=np.float32)

@@ -1,0 +1,243 @@
+"""Pure geometry for the expert: rear-axle/centre conversion, path sampling, footprints and a clearance map.
+
+Conventions follow ``gym_parking.vehicle``: world frame x east, y north, yaw counter-clockwise from +x. The planner
+and the tracker work on the REAR AXLE, because the kinematic bicycle model moves the rear axle along circles of
+radius ``wheelbase / tan(steer)``; the env reports the BODY CENTRE, ``rear_axle_offset`` ahead of it.
+
+A path is a list of ``Primitive``s (constant curvature, one driving direction, a length). ``sample_primitives``
+turns one into dense arrays; the whole planner and the tracker use those arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from ..layout import Box, Scene
+from ..vehicle import VehicleParams, wrap_angle
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """A constant-curvature piece of path driven in one direction."""
+
+    curvature: float
+    """Signed curvature of the rear-axle path, 1/m (positive = centre of the circle on the car's left)."""
+    direction: int
+    """+1 forward, -1 reverse."""
+    length: float
+    """Arc length, m (>= 0)."""
+
+
+def centre_to_rear(x: float, y: float, yaw: float, offset: float) -> tuple[float, float, float]:
+    """Rear-axle pose of a car whose body centre is at (x, y, yaw)."""
+    return x - offset * math.cos(yaw), y - offset * math.sin(yaw), yaw
+
+
+def rear_to_centre(x: float, y: float, yaw: float, offset: float) -> tuple[float, float, float]:
+    """Body-centre pose of a car whose rear axle is at (x, y, yaw)."""
+    return x + offset * math.cos(yaw), y + offset * math.sin(yaw), yaw
+
+
+def integrate_primitive(
+    x0: float, y0: float, yaw0: float, curvature: float, signed_dist: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Poses reached by driving ``signed_dist`` (negative = reverse) along a constant-curvature arc."""
+    u = np.asarray(signed_dist, dtype=np.float64)
+    if abs(curvature) < 1e-9:
+        return x0 + u * math.cos(yaw0), y0 + u * math.sin(yaw0), np.full_like(u, yaw0)
+    yaw = yaw0 + curvature * u
+    x = x0 + (np.sin(yaw) - math.sin(yaw0)) / curvature
+    y = y0 - (np.cos(yaw) - math.cos(yaw0)) / curvature
+    return x, y, yaw
+
+
+@dataclass
+class SampledPath:
+    """Dense samples of a rear-axle path (all arrays share one length N)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    yaw: np.ndarray
+    curvature: np.ndarray
+    """Curvature of the primitive the sample starts (the last sample keeps its primitive's)."""
+    direction: np.ndarray
+    """+1 / -1 driving direction at each sample."""
+    s: np.ndarray
+    """Cumulative driven (unsigned) distance from the path start, m."""
+    primitives: list[Primitive]
+
+    @property
+    def length(self) -> float:
+        return float(self.s[-1]) if len(self.s) else 0.0
+
+    @property
+    def end_pose(self) -> tuple[float, float, float]:
+        return float(self.x[-1]), float(self.y[-1]), float(self.yaw[-1])
+
+    def poses(self) -> np.ndarray:
+        """(N, 3) rear-axle poses."""
+        return np.stack([self.x, self.y, self.yaw], axis=1)
+
+
+def sample_primitives(
+    start: tuple[float, float, float], primitives: list[Primitive], step: float = 0.05
+) -> SampledPath:
+    """Sample a chain of primitives from a rear-axle start pose about every ``step`` metres.
+
+    Every primitive contributes its end point exactly, so cusps and curvature changes are sample points.
+    """
+    xs, ys, yaws, ks, ds, ss = [np.array([start[0]])], [np.array([start[1]])], [np.array([start[2]])], [], [], []
+    x0, y0, yaw0 = start
+    s0 = 0.0
+    ss.append(np.array([0.0]))
+    for p in primitives:
+        n = max(1, math.ceil(p.length / step))
+        sig = np.linspace(0.0, p.length, n + 1)[1:]
+        x, y, yaw = integrate_primitive(x0, y0, yaw0, p.curvature, p.direction * sig)
+        xs.append(x)
+        ys.append(y)
+        yaws.append(yaw)
+        ks.append(np.full(n, p.curvature))
+        ds.append(np.full(n, p.direction, dtype=np.int8))
+        ss.append(s0 + sig)
+        x0, y0, yaw0, s0 = float(x[-1]), float(y[-1]), float(yaw[-1]), s0 + p.length
+    if primitives:
+        # Sample i starts the primitive of sample i+1; the last sample keeps the last primitive's values.
+        k = np.concatenate(ks)
+        d = np.concatenate(ds)
+        k = np.concatenate([k, k[-1:]])
+        d = np.concatenate([d, d[-1:]])
+    else:
+        k = np.zeros(1)
+        d = np.ones(1, dtype=np.int8)
+    return SampledPath(
+        np.concatenate(xs), np.concatenate(ys), np.concatenate(yaws), k, d, np.concatenate(ss), list(primitives)
+    )
+
+
+def primitives_end(start: tuple[float, float, float], primitives: list[Primitive]) -> tuple[float, float, float]:
+    """End pose of a chain of primitives (no sampling)."""
+    x, y, yaw = start
+    for p in primitives:
+        xe, ye, yawe = integrate_primitive(x, y, yaw, p.curvature, p.direction * p.length)
+        x, y, yaw = float(xe), float(ye), float(yawe)
+    return x, y, yaw
+
+
+def merge_primitives(primitives: list[Primitive], min_length: float = 1e-4) -> list[Primitive]:
+    """Drop zero-length pieces and merge neighbours with the same curvature and direction."""
+    out: list[Primitive] = []
+    for p in primitives:
+        if p.length < min_length:
+            continue
+        if out and out[-1].direction == p.direction and abs(out[-1].curvature - p.curvature) < 1e-9:
+            out[-1] = Primitive(p.curvature, p.direction, out[-1].length + p.length)
+        else:
+            out.append(p)
+    return out
+
+
+def footprint_template(params: VehicleParams, spacing: float = 0.2) -> np.ndarray:
+    """(P, 2) points on the car's outline and centre line in the REAR-AXLE frame (x forward, y left).
+
+    Outline points are at most ``spacing`` apart, so an obstacle edge or corner that reaches into the car comes
+    within ``spacing / 2`` of a point: checking ``clearance > margin`` with ``margin >= spacing / 2`` is safe.
+    """
+    rear = -(params.length / 2.0 - params.rear_axle_offset)
+    front = rear + params.length
+    hw = params.width / 2.0
+    nx = max(2, math.ceil(params.length / spacing) + 1)
+    ny = max(2, math.ceil(params.width / spacing) + 1)
+    xs = np.linspace(rear, front, nx)
+    ys = np.linspace(-hw, hw, ny)
+    pts = [np.stack([xs, np.full(nx, -hw)], 1), np.stack([xs, np.full(nx, hw)], 1)]
+    pts += [np.stack([np.full(ny, rear), ys], 1), np.stack([np.full(ny, front), ys], 1)]
+    pts.append(np.stack([xs, np.zeros(nx)], 1))  # interior: catches a small box fully inside the outline
+    return np.unique(np.round(np.concatenate(pts), 6), axis=0)
+
+
+def transform_points(poses: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """World points (N, P, 2) of car-frame points ``local`` (P, 2) at poses (N, 3)."""
+    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    px = poses[:, 0:1] + c * local[None, :, 0] - s * local[None, :, 1]
+    py = poses[:, 1:2] + s * local[None, :, 0] + c * local[None, :, 1]
+    return np.stack([px, py], axis=-1)
+
+
+def box_corners(box: Box) -> np.ndarray:
+    """Corners (4, 2) of a scene box."""
+    c, s = math.cos(box.yaw), math.sin(box.yaw)
+    hl, hw = box.length / 2.0, box.width / 2.0
+    local = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]])
+    return local @ np.array([[c, s], [-s, c]]) + np.array([box.x, box.y])
+
+
+class ClearanceMap:
+    """Euclidean distance (m) from any point to the nearest static obstacle or the map edge, on a grid.
+
+    Built once per episode with ``cv2.distanceTransform`` (a few ms); a lookup is one array index. Values are
+    reduced by 1.5 cells (the query point and the obstacle edge may each sit up to 0.71 cell from the cell centres
+    the transform measures between), so the grid never over-states clearance.
+    """
+
+    def __init__(self, scene: Scene, resolution: float = 0.05, pad: float = 0.5) -> None:
+        x0, y0, x1, y1 = scene.bounds
+        self.resolution = resolution
+        self.origin = (x0 - pad, y0 - pad)
+        self.cols = math.ceil((x1 - x0 + 2 * pad) / resolution)
+        self.rows = math.ceil((y1 - y0 + 2 * pad) / resolution)
+        free = np.zeros((self.rows, self.cols), dtype=np.uint8)
+        # Inside the map bounds is free; leaving the map ends an episode, so the edge counts as an obstacle.
+        c0, r0 = self._cell(x0, y0)
+        c1, r1 = self._cell(x1, y1)
+        free[r0 : r1 + 1, c0 : c1 + 1] = 1
+        for box in scene.boxes:
+            pix = (box_corners(box) - np.array(self.origin)) / resolution - 0.5
+            cv2.fillConvexPoly(free, np.round(pix * 16).astype(np.int32), 0, lineType=cv2.LINE_8, shift=4)
+        dist = cv2.distanceTransform(free, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+        self.dist = np.maximum(dist * resolution - 1.5 * resolution, 0.0).astype(np.float32)
+
+    def _cell(self, x: float, y: float) -> tuple[int, int]:
+        return int((x - self.origin[0]) / self.resolution), int((y - self.origin[1]) / self.resolution)
+
+    def clearance(self, pts: np.ndarray) -> np.ndarray:
+        """Clearance (m) at world points ``pts`` (..., 2); 0 outside the grid."""
+        c = ((pts[..., 0] - self.origin[0]) / self.resolution).astype(np.int64)
+        r = ((pts[..., 1] - self.origin[1]) / self.resolution).astype(np.int64)
+        inside = (c >= 0) & (c < self.cols) & (r >= 0) & (r < self.rows)
+        out = np.zeros(pts.shape[:-1], dtype=np.float32)
+        out[inside] = self.dist[r[inside], c[inside]]
+        return out
+
+    def pose_clearance(self, poses: np.ndarray, template: np.ndarray) -> np.ndarray:
+        """Smallest clearance of the car outline at each rear-axle pose (N, 3) -> (N,)."""
+        if len(poses) == 0:
+            return np.zeros(0, dtype=np.float32)
+        return self.clearance(transform_points(poses, template)).min(axis=1)
+
+
+def box_sdf(points: np.ndarray, poses: np.ndarray, x_min: float, x_max: float, half_width: float) -> np.ndarray:
+    """Signed distance from points (M, 2) to car rectangles at rear-axle poses (N, 3) -> (N, M).
+
+    The rectangle spans ``[x_min, x_max] x [-half_width, half_width]`` in each pose's frame; negative inside.
+    """
+    dx = points[None, :, 0] - poses[:, 0:1]
+    dy = points[None, :, 1] - poses[:, 1:2]
+    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    lx = c * dx + s * dy
+    ly = -s * dx + c * dy
+    cx = 0.5 * (x_min + x_max)
+    qx = np.abs(lx - cx) - 0.5 * (x_max - x_min)
+    qy = np.abs(ly) - half_width
+    outside = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
+    inside = np.minimum(np.maximum(qx, qy), 0.0)
+    return outside + inside
+
+
+def angle_diff(a: float | np.ndarray, b: float | np.ndarray) -> float | np.ndarray:
+    """Wrapped a - b in [-pi, pi)."""
+    return wrap_angle(np.asarray(a) - np.asarray(b))

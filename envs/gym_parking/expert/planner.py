@@ -1,0 +1,308 @@
+"""Path planner: a hybrid A* search over the scene's clearance map, closed by Reeds-Shepp shots from ``rsplan``.
+
+Why this design:
+- ``rsplan`` (MIT, pure Python + numpy) solves the obstacle-free Reeds-Shepp problem: all 48 path words of
+  curve/straight pieces with cusps at one turning radius. Its public ``curves`` functions give every valid word for
+  a pose pair (about 6 on average, 0.5 ms), not only the shortest, so a shot can fall back to a longer word that
+  clears the obstacles. We convert its segments to our ``Primitive`` (curvature from ``type``, gear from
+  ``direction``, ``abs(length)``: the sign of ``Segment.length`` is not the gear) and check that they reach the goal.
+- Reeds-Shepp alone only finds paths whose shape happens to miss the parked cars. The hybrid A* (continuous
+  poses, discretised into cells for duplicate detection, arcs at five curvatures in both gears) grows a tree from
+  the start and tries a Reeds-Shepp shot to the goal from every node it pops, so it finds multi-move manoeuvres
+  (3-point turns, forward/back adjustments in a parallel slot) only where they are needed.
+- Every path ends with a straight "runway" into the goal, driven in the final gear: the tracker needs a straight
+  stretch to settle heading and lateral errors below the 0.5 deg / 0.5 m targets.
+
+All poses here are REAR-AXLE poses (see ``geometry``).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from rsplan import curves, helpers
+
+from ..vehicle import VehicleParams, wrap_angle
+from .geometry import (
+    ClearanceMap,
+    Primitive,
+    SampledPath,
+    footprint_template,
+    merge_primitives,
+    primitives_end,
+    sample_primitives,
+)
+
+_RS_FAMILIES = (curves.csc, curves.ccc, curves.cccc, curves.ccsc, curves.cscc, curves.ccscc)
+
+
+def reeds_shepp_words(
+    start: tuple[float, float, float], goal: tuple[float, float, float], radius: float, tol: float = 1e-3
+) -> list[list[Primitive]]:
+    """Every valid Reeds-Shepp path from ``start`` to ``goal`` at turning radius ``radius``, as primitives.
+
+    Words whose integrated end misses the goal by more than ``tol`` (m / rad) are dropped, so a numerical corner
+    case of the library can never hand the tracker a path that does not end at the goal.
+    """
+    x, y, phi = helpers.change_base(start, goal)
+    words: list[list[Primitive]] = []
+    for family in _RS_FAMILIES:
+        for path in family(start, goal, 1.0, x, y, phi, radius):
+            prims = []
+            for seg in path.segments:
+                k = 0.0 if seg.type == "straight" else (1.0 if seg.type == "left" else -1.0) / radius
+                prims.append(Primitive(k, int(seg.direction), abs(float(seg.length))))
+            prims = merge_primitives(prims)
+            if not prims:
+                continue
+            ex, ey, eyaw = primitives_end(start, prims)
+            if math.hypot(ex - goal[0], ey - goal[1]) > tol or abs(wrap_angle(eyaw - goal[2])) > tol:
+                continue
+            words.append(prims)
+    return words
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Tuning of the planner (distances in m)."""
+
+    turn_radius: float = 4.7
+    """Planning radius of the rear axle. The car can do 4.14 m; the margin absorbs the steer-rate lag."""
+    margin: float = 0.2
+    """Hard clearance between the car outline and any obstacle along the path."""
+    soft_clearance: float = 0.6
+    """Below this clearance a path pays ``clearance_weight`` per metre and metre of intrusion."""
+    clearance_weight: float = 4.0
+    reverse_weight: float = 0.2
+    """Extra cost per metre driven in reverse."""
+    cusp_cost: float = 3.0
+    """Cost of a gear change (a stop and a restart), metres-equivalent."""
+    steer_change_cost: float = 0.5
+    """Cost of a curvature change from zero to full lock without stopping."""
+    step_length: float = 1.0
+    """Length of a search arc."""
+    xy_resolution: float = 0.5
+    yaw_resolution: float = math.radians(7.5)
+    heuristic_weight: float = 1.6
+    max_expansions: int = 4000
+    time_limit: float = 1.5
+    """Search budget, s (the search stops early once a solution exists and is not improving)."""
+    extra_expansions: int = 30
+    """Expansions after the first solution, looking for a cheaper one."""
+    shot_distance: float = 25.0
+    """Only try Reeds-Shepp shots from nodes this close to the goal."""
+    check_step: float = 0.1
+    """Sampling step of collision checks along a path."""
+
+
+@dataclass(frozen=True)
+class GoalSpec:
+    """The goal: the final rear-axle pose and the allowed final straight runways into it.
+
+    ``runways`` are signed lengths: > 0 the runway is driven forward into the goal, < 0 in reverse, 0 = none.
+    They are tried together; the cost decides (longer runways earn ``runway_bonus`` per metre).
+    """
+
+    pose: tuple[float, float, float]
+    runways: tuple[float, ...]
+    runway_bonus: float = 1.0
+
+
+@dataclass
+class PlanResult:
+    """A planned path (or none), with search statistics."""
+
+    path: SampledPath | None
+    cost: float
+    expansions: int
+    shots: int
+    time: float
+    primitives: list[Primitive] = field(default_factory=list)
+
+
+class Planner:
+    """Hybrid A* with Reeds-Shepp shots over a ``ClearanceMap``."""
+
+    def __init__(self, cmap: ClearanceMap, params: VehicleParams, config: PlannerConfig | None = None) -> None:
+        self.cmap = cmap
+        self.params = params
+        self.config = config or PlannerConfig()
+        self.template = footprint_template(params, spacing=min(0.2, 2 * self.config.margin))
+        k = 1.0 / self.config.turn_radius
+        self._curvatures = (-k, -0.5 * k, 0.0, 0.5 * k, k)
+
+    # ------------------------------------------------------------------ costs and checks
+    def path_cost(self, prims: list[Primitive], prev_direction: int = 0, prev_curvature: float | None = None) -> float:
+        """Length-based cost of a chain of primitives (no clearance term)."""
+        c = self.config
+        cost = 0.0
+        d_prev, k_prev = prev_direction, prev_curvature
+        for p in prims:
+            cost += p.length * (1.0 + (c.reverse_weight if p.direction < 0 else 0.0))
+            if d_prev and p.direction != d_prev:
+                cost += c.cusp_cost
+            elif k_prev is not None and d_prev:
+                cost += c.steer_change_cost * abs(p.curvature - k_prev) * c.turn_radius
+            d_prev, k_prev = p.direction, p.curvature
+        return cost
+
+    def clearance_along(self, start: tuple[float, float, float], prims: list[Primitive]) -> tuple[np.ndarray, float]:
+        """Clearance at samples along a chain of primitives and the sample spacing."""
+        sp = sample_primitives(start, prims, self.config.check_step)
+        return self.cmap.pose_clearance(sp.poses(), self.template), self.config.check_step
+
+    def clearance_cost(self, clearance: np.ndarray, step: float) -> float:
+        c = self.config
+        return float(c.clearance_weight * np.maximum(0.0, c.soft_clearance - clearance).sum() * step)
+
+    def pose_free(self, pose: tuple[float, float, float]) -> bool:
+        return bool(self.cmap.pose_clearance(np.array([pose]), self.template)[0] > self.config.margin)
+
+    # ------------------------------------------------------------------ goal
+    def _goal_options(self, goal: GoalSpec) -> list[tuple[tuple[float, float, float], list[Primitive], float]]:
+        """(pre-runway pose, runway primitives, bonus) for each runway whose straight is collision-free."""
+        gx, gy, gyaw = goal.pose
+        out = []
+        for r in goal.runways:
+            pre = (gx - r * math.cos(gyaw), gy - r * math.sin(gyaw), gyaw)
+            prims = [Primitive(0.0, 1 if r > 0 else -1, abs(r))] if abs(r) > 1e-6 else []
+            if prims:
+                clear, _ = self.clearance_along(pre, prims)
+                if clear.min() <= self.config.margin:
+                    continue
+            elif not self.pose_free(pre):
+                continue
+            out.append((pre, prims, goal.runway_bonus * abs(r)))
+        return out
+
+    def shot(
+        self,
+        pose: tuple[float, float, float],
+        options: list[tuple[tuple[float, float, float], list[Primitive], float]],
+        prev_direction: int = 0,
+        prev_curvature: float | None = None,
+        cost_bound: float = math.inf,
+    ) -> tuple[list[Primitive], float] | None:
+        """Cheapest collision-free Reeds-Shepp + runway path from ``pose`` to the goal, or None."""
+        cands = []
+        for pre, runway, bonus in options:
+            for word in reeds_shepp_words(pose, pre, self.config.turn_radius):
+                prims = merge_primitives(word + runway)
+                cost = self.path_cost(prims, prev_direction, prev_curvature) - bonus
+                if cost < cost_bound:
+                    cands.append((cost, prims))
+        cands.sort(key=lambda t: t[0])
+        for cost, prims in cands:
+            clear, step = self.clearance_along(pose, prims)
+            if clear.min() > self.config.margin:
+                total = cost + self.clearance_cost(clear, step)
+                return prims, total
+        return None
+
+    # ------------------------------------------------------------------ search
+    def _key(self, x: float, y: float, yaw: float) -> tuple[int, int, int]:
+        c = self.config
+        return (
+            int(math.floor(x / c.xy_resolution)),
+            int(math.floor(y / c.xy_resolution)),
+            int(math.floor(wrap_angle(yaw) / c.yaw_resolution)),
+        )
+
+    def _heuristic(self, x: float, y: float, yaw: float, goal: tuple[float, float, float]) -> float:
+        d = math.hypot(goal[0] - x, goal[1] - y)
+        return max(d, 0.5 * self.config.turn_radius * abs(wrap_angle(goal[2] - yaw)))
+
+    def plan(self, start: tuple[float, float, float], goal: GoalSpec) -> PlanResult:
+        """Plan from a rear-axle start pose (standing still, any gear) to ``goal``."""
+        c = self.config
+        t0 = time.perf_counter()
+        options = self._goal_options(goal)
+        if not options:
+            return PlanResult(None, math.inf, 0, 0, time.perf_counter() - t0)
+        gpose = options[0][0]
+        # Node: (x, y, yaw, g, parent, primitive, direction, curvature)
+        nodes: list[tuple[float, float, float, float, int, Primitive | None, int, float | None]] = [
+            (start[0], start[1], start[2], 0.0, -1, None, 0, None)
+        ]
+        open_heap = [(c.heuristic_weight * self._heuristic(*start, gpose), 0)]
+        closed: dict[tuple[int, int, int], float] = {}
+        best: tuple[float, int, list[Primitive]] | None = None
+        expansions = shots = since_best = 0
+        step_samples = np.linspace(0.0, c.step_length, max(2, math.ceil(c.step_length / c.check_step)) + 1)[1:]
+        while open_heap:
+            f, idx = heapq.heappop(open_heap)
+            x, y, yaw, g, _, _, d_prev, k_prev = nodes[idx]
+            key = self._key(x, y, yaw)
+            if key in closed and closed[key] <= g - 1e-9 and idx != 0:
+                continue
+            closed[key] = g
+            if best is not None:
+                # f is weighted; the unweighted bound g + h still prunes nodes that cannot beat the best.
+                if g + self._heuristic(x, y, yaw, gpose) >= best[0]:
+                    continue
+            expansions += 1
+            if math.hypot(gpose[0] - x, gpose[1] - y) < c.shot_distance:
+                shots += 1
+                bound = best[0] - g if best is not None else math.inf
+                res = self.shot((x, y, yaw), options, d_prev, k_prev, bound)
+                if res is not None:
+                    prims, cost = res
+                    if best is None or g + cost < best[0]:
+                        best = (g + cost, idx, prims)
+                        since_best = 0
+            if best is not None:
+                since_best += 1
+                if since_best > c.extra_expansions:
+                    break
+            if expansions >= c.max_expansions or time.perf_counter() - t0 > c.time_limit:
+                break
+            self._expand(idx, nodes, open_heap, closed, step_samples, gpose)
+        elapsed = time.perf_counter() - t0
+        if best is None:
+            return PlanResult(None, math.inf, expansions, shots, elapsed)
+        total, idx, tail = best
+        chain: list[Primitive] = []
+        while idx > 0:
+            node = nodes[idx]
+            chain.append(node[5])
+            idx = node[4]
+        prims = merge_primitives(chain[::-1] + tail)
+        path = sample_primitives(start, prims, step=0.05)
+        return PlanResult(path, total, expansions, shots, elapsed, prims)
+
+    def _expand(self, idx, nodes, open_heap, closed, step_samples, gpose) -> None:
+        c = self.config
+        x, y, yaw, g, _, _, d_prev, k_prev = nodes[idx]
+        n = len(step_samples)
+        # All children at once: (10 children, n samples) poses, one clearance lookup.
+        ks = np.repeat(np.array(self._curvatures), 2)
+        ds = np.tile(np.array([1.0, -1.0]), len(self._curvatures))
+        u = ds[:, None] * step_samples[None, :]
+        yaw_c = yaw + ks[:, None] * u
+        straight = np.abs(ks) < 1e-9
+        safe_k = np.where(straight, 1.0, ks)[:, None]
+        xc = np.where(straight[:, None], x + u * math.cos(yaw), x + (np.sin(yaw_c) - math.sin(yaw)) / safe_k)
+        yc = np.where(straight[:, None], y + u * math.sin(yaw), y - (np.cos(yaw_c) - math.cos(yaw)) / safe_k)
+        poses = np.stack([xc, yc, yaw_c], axis=-1).reshape(-1, 3)
+        clear = self.cmap.pose_clearance(poses, self.template).reshape(len(ks), n)
+        for j in range(len(ks)):
+            if clear[j].min() <= c.margin:
+                continue
+            prim = Primitive(float(ks[j]), int(ds[j]), c.step_length)
+            g2 = g + self.path_cost([prim], d_prev, k_prev) + self.clearance_cost(clear[j], c.step_length / n)
+            nx, ny, nyaw = float(xc[j, -1]), float(yc[j, -1]), float(wrap_angle(yaw_c[j, -1]))
+            key = self._key(nx, ny, nyaw)
+            if key in closed and closed[key] <= g2:
+                continue
+            nodes.append((nx, ny, nyaw, g2, idx, prim, int(ds[j]), float(ks[j])))
+            h = self._heuristic(nx, ny, nyaw, gpose)
+            heapq.heappush(open_heap, (g2 + c.heuristic_weight * h, len(nodes) - 1))
+
+
+def path_respects_radius(prims: list[Primitive], min_radius: float) -> bool:
+    """Whether every primitive's curvature is within ``1 / min_radius``."""
+    return all(abs(p.curvature) <= 1.0 / min_radius + 1e-9 for p in prims)

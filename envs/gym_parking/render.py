@@ -1,0 +1,823 @@
+"""Rendering of the parking world: four perspective surround cameras, the ground-truth BEV raster and a top view.
+
+The cameras see the scene as a 3D world: a flat ground plane (asphalt, white painted lines, a red "T" in the target
+slot), the scene's boxes extruded to their height with flat-shaded faces, pedestrians as upright octagonal prisms
+and a sky above the horizon. Images are true pinhole projections with the intrinsics and extrinsics of ``rig.py``, so
+lifting a pixel with those matrices lands on the world point it shows (up to the rasteriser's half pixel).
+
+How (see docs/rendering.md for the long form):
+
+- Ground: one top-down texture per scene (``GROUND_RESOLUTION`` m/px) warped into each camera with the ground-plane
+  homography (``cv2.warpPerspective``). The cameras have no roll and ride on the flat ground, so the horizon is a fixed
+  image row per camera: the rows above it are copied from a precomputed sky band, only the rows below are warped, and
+  the ground's z-depth is a constant image per camera.
+- Objects: every box and pedestrian is a convex prism made of planar quads. Per frame all vertices go to all cameras in
+  one matrix product; faces are culled (back faces, beyond ``max_range``, outside the view frustum), sorted far to
+  near by the 2D distance from the camera to the object's footprint (painter's algorithm) and filled with
+  ``cv2.fillConvexPoly`` in fixed point. Faces crossing the near plane are clipped (Sutherland-Hodgman) in camera
+  coordinates. Long walls and kerbs are cut into pieces of at most ``_MAX_PIECE`` m so the painter's order holds.
+- Depth (optional): the same fills also write a face id image; depth is then evaluated per pixel from the id's face
+  plane (``1/z`` is affine in the pixel coordinates), so depth and colour always describe the same surface.
+
+The ego car is not drawn in its own cameras.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from .layout import KIND_OBSTACLE, KIND_VEHICLE, Box, Scene, Slot
+from .pedestrians import PEDESTRIAN_HEIGHT, PEDESTRIAN_RADIUS
+from .rig import BEV_CLASSES, DEFAULT_RIG, BevSpec, CameraSpec
+from .vehicle import VehicleParams, footprint
+
+MAX_DEPTH = 1000.0
+"""Depth of the sky and cap of every depth value, m."""
+NEAR_PLANE = 0.05
+"""Camera-frame z of the near clipping plane, m."""
+DEFAULT_MAX_RANGE = 30.0
+"""Objects whose footprint is farther than this from a camera are not drawn in it (the ground still is), m."""
+GROUND_RESOLUTION = 0.05
+"""Metres per pixel of the pre-rendered ground texture."""
+GROUND_MARGIN = 5.0
+"""Ground texture drawn beyond the scene bounds, m (past it the ground has the border colour)."""
+
+ASPHALT = (88, 88, 92)
+OUTSIDE = (104, 112, 96)
+"""Ground beyond the scene bounds (the edge of the map)."""
+LINE_WHITE = (235, 235, 230)
+TARGET_RED = (215, 30, 35)
+SKY_HORIZON = (205, 222, 238)
+SKY_ZENITH = (100, 150, 215)
+PED_CLOTHES = (45, 75, 150)
+PED_SKIN = (225, 175, 140)
+EGO_COLOUR = (240, 40, 220)
+"""Ego car in the top view (magenta: no parked car has it)."""
+
+_SHIFT = 4
+"""Fractional bits of the fixed-point vertices given to OpenCV's fillers (1/16 px)."""
+_ONE = float(1 << _SHIFT)
+_MAX_PIECE = 5.0
+"""Boxes longer than this are cut into pieces for the painter's sort; cars (< 5 m) stay whole."""
+_PED_BODY_TOP = 0.82
+"""Fraction of the pedestrian height that is body (clothes colour); the rest is the head (skin colour)."""
+_PED_HEAD_RADIUS = 0.55
+"""Head radius as a fraction of PEDESTRIAN_RADIUS."""
+
+# Two fixed lights (key and fill, azimuths in the world frame) shade the vertical faces by their normal so that
+# neighbouring faces of a box differ and edges stay visible; tops get full brightness. No shadows, no specular.
+_KEY_AZIMUTH = math.radians(30.0)
+_FILL_AZIMUTH = math.radians(150.0)
+
+
+def face_shade(normal: np.ndarray) -> np.ndarray:
+    """Brightness factor (F,) in (0, 1] of faces with world-frame unit normals ``normal`` (F, 3)."""
+    n = np.asarray(normal, dtype=np.float64)
+    key = np.maximum(n[:, 0] * math.cos(_KEY_AZIMUTH) + n[:, 1] * math.sin(_KEY_AZIMUTH), 0.0)
+    fill = np.maximum(n[:, 0] * math.cos(_FILL_AZIMUTH) + n[:, 1] * math.sin(_FILL_AZIMUTH), 0.0)
+    side = 0.45 + 0.45 * key + 0.22 * fill
+    return np.where(n[:, 2] > 0.5, 1.0, side)
+
+
+def shaded_colours(colours: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """Flat-shaded face colours (F, 3) int from base colours (F, 3) and world normals (F, 3)."""
+    shade = face_shade(normal)[:, None]
+    return np.clip(np.rint(np.asarray(colours, dtype=np.float64) * shade), 0, 255).astype(np.int64)
+
+
+def yaw_matrix(yaw: float) -> np.ndarray:
+    """3x3 rotation about the world z axis (ego frame -> world frame for an ego heading ``yaw``)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def camera_pose_world(cam: CameraSpec, ego_pose: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation (3, 3) camera -> world and position (3,) of ``cam`` for an ego body-centre pose (x, y, yaw)."""
+    rz = yaw_matrix(ego_pose[2])
+    ext = cam.extrinsics()
+    return rz @ ext[:3, :3], np.array([ego_pose[0], ego_pose[1], 0.0]) + rz @ ext[:3, 3]
+
+
+def world_to_camera(points: np.ndarray, rot_cw: np.ndarray, pos_cw: np.ndarray) -> np.ndarray:
+    """World points (N, 3) to the camera frame (N, 3) of a camera with rotation ``rot_cw`` and position ``pos_cw``."""
+    return (np.asarray(points, dtype=np.float64) - pos_cw) @ rot_cw
+
+
+def project_camera_points(points_cam: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Pinhole projection of camera-frame points (N, 3) with z > 0 to pixels (N, 2) (centres at integer + 0.5)."""
+    p = np.asarray(points_cam, dtype=np.float64)
+    return p[:, :2] / p[:, 2:3] * np.array([k[0, 0], k[1, 1]]) + np.array([k[0, 2], k[1, 2]])
+
+
+def clip_polygon_near(poly_cam: np.ndarray, near: float = NEAR_PLANE) -> np.ndarray:
+    """Sutherland-Hodgman clip of a planar polygon (K, 3) in camera coordinates to the half-space z >= ``near``.
+
+    Returns the clipped polygon (L, 3) in the same winding; L is 0 when the polygon lies wholly in front of the
+    near plane's far side (behind the camera), and at most K + 1 for a convex input.
+    """
+    out: list[np.ndarray] = []
+    n = len(poly_cam)
+    for i in range(n):
+        a, b = poly_cam[i], poly_cam[(i + 1) % n]
+        a_in, b_in = a[2] >= near, b[2] >= near
+        if a_in:
+            out.append(a)
+        if a_in != b_in:
+            out.append(a + (near - a[2]) / (b[2] - a[2]) * (b - a))
+    return np.array(out, dtype=np.float64).reshape(-1, 3)
+
+
+def ground_ray_z(cam: CameraSpec, width: int, height: int) -> np.ndarray:
+    """Ego-frame z component (H, W) of the ray through each pixel centre, scaled so that its camera-frame z is 1.
+
+    Negative where the pixel sees the ground; the z-depth of the ground there is ``-cam.position[2] / ray_z``.
+    """
+    k_inv = np.linalg.inv(cam.intrinsics(width, height))
+    r = cam.rotation_cam_to_ego()
+    u = np.arange(width) + 0.5
+    v = np.arange(height) + 0.5
+    # Only the third row of R @ K^-1 matters: z = a u + b v + c.
+    row = r[2] @ k_inv
+    return row[0] * u[None, :] + row[1] * v[:, None] + row[2]
+
+
+def ground_depth_map(cam: CameraSpec, width: int, height: int) -> np.ndarray:
+    """float32 (H, W) z-depth of the flat ground seen by each pixel; ``MAX_DEPTH`` above the horizon (and capped)."""
+    rz = ground_ray_z(cam, width, height)
+    with np.errstate(divide="ignore"):
+        d = np.where(rz < 0.0, -cam.position[2] / rz, MAX_DEPTH)
+    return np.minimum(d, MAX_DEPTH).astype(np.float32)
+
+
+def ground_homography(
+    k: np.ndarray, rot_cw: np.ndarray, pos_cw: np.ndarray, row_offset: int = 0
+) -> np.ndarray:
+    """3x3 homography from image pixel indices (col, row - ``row_offset``) to world ground points (X, Y).
+
+    Valid only for pixels whose ray points down (it also maps rays that point up, to points behind the camera).
+    """
+    a = np.array([[1.0, 0.0, 0.5], [0.0, 1.0, 0.5 + row_offset], [0.0, 0.0, 1.0]])  # index -> centre coordinate
+    h = pos_cw[2]
+    # A ray w from the camera meets z = 0 at pos - h w / w_z, i.e. [pos_x w_z - h w_x, pos_y w_z - h w_y, w_z].
+    g = np.array([[-h, 0.0, pos_cw[0]], [0.0, -h, pos_cw[1]], [0.0, 0.0, 1.0]])
+    return g @ rot_cw @ np.linalg.inv(k) @ a
+
+
+@dataclass(frozen=True)
+class GroundFrame:
+    """Placement of a top-down raster over the world: pixel (col, row) centre at (x0 + (col + .5) res,
+    y1 - (row + .5) res), so rows run north to south like a map."""
+
+    x0: float
+    y1: float
+    res: float
+    cols: int
+    rows: int
+
+    def world_to_pixel(self) -> np.ndarray:
+        """3x3 affine taking world (X, Y, 1) to pixel index coordinates (col, row, 1)."""
+        s = 1.0 / self.res
+        return np.array([[s, 0.0, -self.x0 * s - 0.5], [0.0, -s, self.y1 * s - 0.5], [0.0, 0.0, 1.0]])
+
+    def to_fixed(self, xy: np.ndarray) -> np.ndarray:
+        """World points (..., 2) to int32 fixed-point pixel coordinates (..., 2) for OpenCV's drawing functions."""
+        m = self.world_to_pixel()
+        col = xy[..., 0] * m[0, 0] + m[0, 2]
+        row = xy[..., 1] * m[1, 1] + m[1, 2]
+        return np.rint(np.stack([col, row], axis=-1) * _ONE).astype(np.int32)
+
+
+def target_marking(slot: Slot) -> list[np.ndarray]:
+    """World polygons (4, 2) of the red "T" painted in a slot: the bar across the slot near its heading end, the stem
+    along the slot axis towards the other end (so the T reads upright for a car that faces ``slot.yaw``)."""
+    c, s = math.cos(slot.yaw), math.sin(slot.yaw)
+    rot = np.array([[c, -s], [s, c]])
+    half_l, half_w = slot.length / 2.0, slot.width / 2.0
+    thick = min(0.3, 0.12 * slot.width)
+    bar_u = 0.55 * half_l
+    bar = np.array(
+        [
+            [bar_u - thick / 2, -0.7 * half_w],
+            [bar_u + thick / 2, -0.7 * half_w],
+            [bar_u + thick / 2, 0.7 * half_w],
+            [bar_u - thick / 2, 0.7 * half_w],
+        ]
+    )
+    stem = np.array(
+        [
+            [-0.55 * half_l, -thick / 2],
+            [bar_u - thick / 2, -thick / 2],
+            [bar_u - thick / 2, thick / 2],
+            [-0.55 * half_l, thick / 2],
+        ]
+    )
+    return [p @ rot.T + np.array([slot.x, slot.y]) for p in (bar, stem)]
+
+
+def line_polygon(a: tuple[float, float], b: tuple[float, float], width: float) -> np.ndarray:
+    """World rectangle (4, 2) of a painted line of ``width`` from ``a`` to ``b`` (square ends at a and b)."""
+    pa, pb = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    d = pb - pa
+    n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9) * (width / 2.0)
+    return np.array([pa - n, pb - n, pb + n, pa + n])
+
+
+def paint_ground(scene: Scene, res: float = GROUND_RESOLUTION, margin: float = GROUND_MARGIN):
+    """Top-down ground texture of a scene: uint8 (rows, cols, 3) RGB and its ``GroundFrame``.
+
+    Asphalt inside ``scene.bounds``, ``OUTSIDE`` in the margin, the white lines of ``scene.lines`` and the red T of the
+    target slot, anti-aliased.
+    """
+    x_min, y_min, x_max, y_max = scene.bounds
+    x0, y0, x1, y1 = x_min - margin, y_min - margin, x_max + margin, y_max + margin
+    frame = GroundFrame(x0, y1, res, int(math.ceil((x1 - x0) / res)), int(math.ceil((y1 - y0) / res)))
+    tex = np.empty((frame.rows, frame.cols, 3), dtype=np.uint8)
+    tex[:] = OUTSIDE
+    inside = np.array([[x_min, y_min], [x_max, y_min], [x_max, y_max], [x_min, y_max]])
+    cv2.fillConvexPoly(tex, frame.to_fixed(inside), ASPHALT, cv2.LINE_8, _SHIFT)
+    for a, b in scene.lines:
+        cv2.fillConvexPoly(tex, frame.to_fixed(line_polygon(a, b, scene.line_width)), LINE_WHITE, cv2.LINE_AA, _SHIFT)
+    for poly in target_marking(scene.target):
+        cv2.fillConvexPoly(tex, frame.to_fixed(poly), TARGET_RED, cv2.LINE_AA, _SHIFT)
+    return tex, frame
+
+
+def split_box(box: Box, max_piece: float = _MAX_PIECE) -> list[tuple[Box, tuple[bool, bool, bool, bool]]]:
+    """Cut a long box into a grid of pieces no longer than ``max_piece`` along either side.
+
+    Returns (piece, open_sides) pairs; ``open_sides`` flags the sides, in ``footprint`` order (-y, +x, +y, -x of the
+    box frame), that touch a neighbouring piece: those faces are hidden and never drawn.
+    """
+    nx = max(1, int(math.ceil(box.length / max_piece - 1e-9)))
+    ny = max(1, int(math.ceil(box.width / max_piece - 1e-9)))
+    if nx == 1 and ny == 1:
+        return [(box, (False, False, False, False))]
+    c, s = math.cos(box.yaw), math.sin(box.yaw)
+    pl, pw = box.length / nx, box.width / ny
+    out = []
+    for ix in range(nx):
+        for iy in range(ny):
+            u = -box.length / 2 + (ix + 0.5) * pl
+            v = -box.width / 2 + (iy + 0.5) * pw
+            piece = Box(box.x + u * c - v * s, box.y + u * s + v * c, box.yaw, pl, pw, box.height, box.color, box.kind)
+            out.append((piece, (iy > 0, ix < nx - 1, iy < ny - 1, ix > 0)))
+    return out
+
+
+def _prism_faces(k: int) -> np.ndarray:
+    """Vertex indices (k + top quads, 4) of a k-gon prism with bottom vertices 0..k-1 and top k..2k-1 (CCW).
+
+    Sides are quads; the top polygon is fanned into quads (k = 4: one quad, k = 8: three). The bottom is never seen
+    (it lies on the ground) and is left out.
+    """
+    sides = [[i, (i + 1) % k, k + (i + 1) % k, k + i] for i in range(k)]
+    if k == 4:
+        tops = [[4, 5, 6, 7]]
+    elif k == 8:
+        tops = [[8, 9, 10, 11], [8, 11, 12, 15], [12, 13, 14, 15]]
+    else:
+        raise ValueError(f"Unsupported prism with {k} sides.")
+    return np.array(sides + tops, dtype=np.int64)
+
+
+_BOX_FACES = _prism_faces(4)
+_OCT_FACES = _prism_faces(8)
+
+
+def _face_normals(verts: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Unit outward normals (..., F, 3) of planar faces given vertices (..., V, 3) with CCW-from-outside winding."""
+    a = verts[..., faces[:, 0], :]
+    b = verts[..., faces[:, 1], :]
+    c = verts[..., faces[:, 2], :]
+    n = np.cross(b - a, c - a)
+    return n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+
+def _pedestrian_template() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Pedestrian geometry relative to its ground position: body and head octagonal prisms.
+
+    Returns vertices (32, 3), faces (22, 4) indexing them, face normals (22, 3), shaded face colours (22, 3) and the
+    part of each face (22,): 0 body, 1 head.
+    """
+    ang = (np.arange(8) + 0.5) * (math.pi / 4)
+    ring = np.stack([np.cos(ang), np.sin(ang)], axis=1)
+    z_neck = _PED_BODY_TOP * PEDESTRIAN_HEIGHT
+    parts = []
+    for radius, z0, z1 in (
+        (PEDESTRIAN_RADIUS, 0.0, z_neck),
+        (_PED_HEAD_RADIUS * PEDESTRIAN_RADIUS, z_neck, PEDESTRIAN_HEIGHT),
+    ):
+        bottom = np.c_[radius * ring, np.full(8, z0)]
+        top = np.c_[radius * ring, np.full(8, z1)]
+        parts.append(np.concatenate([bottom, top]))
+    verts = np.concatenate(parts)
+    faces = np.concatenate([_OCT_FACES, _OCT_FACES + 16])
+    normals = _face_normals(verts, faces)
+    part = np.repeat([0, 1], len(_OCT_FACES))
+    base = np.where(part[:, None] == 0, np.array(PED_CLOTHES), np.array(PED_SKIN))
+    return verts, faces, normals, shaded_colours(base, normals), part
+
+
+@dataclass
+class _Camera:
+    """Everything about one rig camera that does not change from frame to frame."""
+
+    spec: CameraSpec
+    k: np.ndarray
+    rot_ce: np.ndarray
+    pos_ce: np.ndarray
+    horizon_row: int
+    """First image row that sees the ground; rows above it are sky."""
+    ground_map: np.ndarray
+    """R_ce K^-1 A: ground-row pixel indices to ego-frame ray directions (the yaw-independent part)."""
+    ground_depth: np.ndarray
+    sky: np.ndarray
+    """uint8 (horizon_row, W, 3) sky band."""
+    tan_x: float
+    tan_y: float
+    xn: np.ndarray
+    """(W,) normalised image x ((u - cx) / fx) of the pixel centres."""
+    yn: np.ndarray
+    """(H,) normalised image y of the pixel centres."""
+
+
+class SceneRenderer:
+    """Renders one static ``Scene`` (plus the ego pose and pedestrians of each frame) for the rig and the BEV.
+
+    Everything that depends only on the scene and the rig is built once here: the ground texture, the prism
+    vertices, faces, normals and shaded colours of all boxes, each camera's horizon row, sky band and ground depth.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        image_size: tuple[int, int] = (128, 128),
+        rig: tuple[CameraSpec, ...] = DEFAULT_RIG,
+        bev: BevSpec | None = None,
+        ego_params: VehicleParams = VehicleParams(),
+        *,
+        max_range: float = DEFAULT_MAX_RANGE,
+        ground_resolution: float = GROUND_RESOLUTION,
+    ) -> None:
+        """
+        Args:
+            scene: the static world.
+            image_size: (height, width) of every camera image, pixels.
+            rig: the cameras, in output order.
+            bev: grid of ``render_bev``; ``BevSpec()`` by default.
+            ego_params: the ego's size (BEV ego footprint and top view).
+            max_range: objects farther than this from a camera (2D footprint distance) are not drawn in it, m.
+            ground_resolution: metres per pixel of the ground texture.
+        """
+        self.scene = scene
+        self.height, self.width = int(image_size[0]), int(image_size[1])
+        self.rig = tuple(rig)
+        self.camera_names = tuple(c.name for c in self.rig)
+        self.bev_spec = bev if bev is not None else BevSpec()
+        self.ego_params = ego_params
+        self.max_range = float(max_range)
+        self._ground, self._ground_frame = paint_ground(scene, ground_resolution)
+        self._ground_from_world = self._ground_frame.world_to_pixel()
+        self._cams = [self._make_camera(c) for c in self.rig]
+        # All cameras' rotations side by side, so one matrix product moves every vertex into every camera.
+        self._rot_ce = np.stack([c.rot_ce for c in self._cams])
+        self._pos_ce = np.stack([c.pos_ce for c in self._cams])
+        self._build_boxes()
+        (self._ped_verts, self._ped_faces, self._ped_normals, self._ped_colours, self._ped_part) = (
+            _pedestrian_template()
+        )
+        self._build_bev()
+        self._top_cache: dict[int, np.ndarray] = {}
+
+    # ------------------------------------------------------------------------------------------------ set-up
+    def _make_camera(self, spec: CameraSpec) -> _Camera:
+        w, h = self.width, self.height
+        if spec.position[2] <= 0:
+            raise ValueError(f"Camera {spec.name!r} must be above the ground, got z = {spec.position[2]}.")
+        k = spec.intrinsics(w, h)
+        ext = spec.extrinsics()
+        ray_z = ground_ray_z(spec, w, h)
+        ground = ray_z < -1e-9
+        # CameraSpec has no roll, so whether a pixel sees the ground depends on its row only; the ground rows are the
+        # bottom ones (the camera's down axis has a negative ego z for any pitch within +-90 degrees).
+        rows = ground.any(axis=1)
+        if not np.array_equal(rows, ground.all(axis=1)) or (rows.any() and not rows[int(np.argmax(rows)) :].all()):
+            raise ValueError(f"Camera {spec.name!r}: the horizon is not a row boundary; only roll-free rigs work.")
+        horizon_row = int(np.argmax(rows)) if rows.any() else h
+        a = np.array([[1.0, 0.0, 0.5], [0.0, 1.0, 0.5 + horizon_row], [0.0, 0.0, 1.0]])
+        ground_map = ext[:3, :3] @ np.linalg.inv(k) @ a
+        # Sky: from the horizon colour at the horizon to the zenith colour straight up, by ray elevation.
+        k_inv = np.linalg.inv(k)
+        v = np.arange(horizon_row) + 0.5
+        dirs = ext[:3, :3] @ k_inv @ np.stack([np.full_like(v, w / 2.0), v, np.ones_like(v)])
+        elev = np.clip(dirs[2] / np.linalg.norm(dirs, axis=0), 0.0, 1.0) ** 0.6
+        band = (1.0 - elev)[:, None] * np.array(SKY_HORIZON) + elev[:, None] * np.array(SKY_ZENITH)
+        sky = np.repeat(np.rint(band).astype(np.uint8)[:, None, :], w, axis=1)
+        return _Camera(
+            spec=spec,
+            k=k,
+            rot_ce=ext[:3, :3].copy(),
+            pos_ce=ext[:3, 3].copy(),
+            horizon_row=horizon_row,
+            ground_map=ground_map,
+            ground_depth=ground_depth_map(spec, w, h),
+            sky=np.ascontiguousarray(sky),
+            # One pixel of slack: OpenCV's filler covers pixels whose centre is up to about half a pixel outside.
+            tan_x=(w / 2.0 + 1.0) / k[0, 0],
+            tan_y=(h / 2.0 + 1.0) / k[1, 1],
+            xn=((np.arange(w) + 0.5 - k[0, 2]) / k[0, 0]),
+            yn=((np.arange(h) + 0.5 - k[1, 2]) / k[1, 1]),
+        )
+
+    def _build_boxes(self) -> None:
+        pieces = [p for b in self.scene.boxes for p in split_box(b)]
+        n = len(pieces)
+        verts = np.zeros((n, 8, 3))
+        centre = np.zeros((n, 2))
+        yaw = np.zeros(n)
+        half = np.zeros((n, 2))
+        faces, face_obj, base = [], [], []
+        for i, (b, open_sides) in enumerate(pieces):
+            fp = footprint(b.x, b.y, b.yaw, b.length, b.width)
+            verts[i, :4, :2] = fp
+            verts[i, 4:, :2] = fp
+            verts[i, 4:, 2] = b.height
+            centre[i] = (b.x, b.y)
+            yaw[i] = b.yaw
+            half[i] = (b.length / 2.0, b.width / 2.0)
+            for f, idx in enumerate(_BOX_FACES):
+                if f < 4 and open_sides[f]:
+                    continue
+                faces.append(idx + 8 * i)
+                face_obj.append(i)
+                base.append(b.color)
+        self._box_verts = verts.reshape(-1, 3)
+        self._box_faces = np.array(faces, dtype=np.int64).reshape(-1, 4)
+        self._box_face_obj = np.array(face_obj, dtype=np.int64)
+        self._box_normals = _face_normals(self._box_verts, self._box_faces) if n else np.zeros((0, 3))
+        # A face is visible from camera position c when n . c > n . v0 (c on its outer side).
+        self._box_offsets = np.einsum("fj,fj->f", self._box_normals, self._box_verts[self._box_faces[:, 0]])
+        self._box_colours = shaded_colours(np.array(base).reshape(-1, 3), self._box_normals)
+        self._box_centre = centre
+        self._box_cos = np.cos(yaw)
+        self._box_sin = np.sin(yaw)
+        self._box_half = half
+
+    def _build_bev(self) -> None:
+        spec = self.bev_spec
+        self._bev_shape = spec.shape
+        boxes = [b for b in self.scene.boxes if b.kind in (KIND_VEHICLE, KIND_OBSTACLE)]
+        self._bev_fp = np.array([footprint(b.x, b.y, b.yaw, b.length, b.width) for b in boxes]).reshape(-1, 4, 2)
+        self._bev_centre = np.array([(b.x, b.y) for b in boxes]).reshape(-1, 2)
+        self._bev_radius = np.array([math.hypot(b.length, b.width) / 2.0 for b in boxes])
+        vehicle, obstacle = BEV_CLASSES.index("vehicle"), BEV_CLASSES.index("obstacle")
+        self._bev_channel = np.array([vehicle if b.kind == KIND_VEHICLE else obstacle for b in boxes], dtype=np.int64)
+        t = self.scene.target
+        self._bev_target = footprint(t.x, t.y, t.yaw, t.length, t.width)
+        self._bev_target_radius = math.hypot(t.length, t.width) / 2.0
+        # Grid half-diagonal plus cell slack: boxes whose bounding circle misses this circle are skipped.
+        self._bev_reach = math.hypot(max(abs(spec.x_min), abs(spec.x_max)), max(abs(spec.y_min), abs(spec.y_max)))
+        self._bev_reach += spec.resolution
+        ego = np.zeros(self._bev_shape, dtype=np.uint8)
+        p = self.ego_params
+        cv2.fillConvexPoly(ego, self._bev_fixed(footprint(0.0, 0.0, 0.0, p.length, p.width)), 1, cv2.LINE_8, _SHIFT)
+        self._bev_ego = ego
+
+    def _bev_fixed(self, xy_ego: np.ndarray) -> np.ndarray:
+        """Ego-frame points (..., 2) to fixed-point BEV raster coordinates (col = y side, row = x side)."""
+        s = self.bev_spec
+        col = (xy_ego[..., 1] - s.y_min) / s.resolution - 0.5
+        row = (xy_ego[..., 0] - s.x_min) / s.resolution - 0.5
+        return np.rint(np.stack([col, row], axis=-1) * _ONE).astype(np.int32)
+
+    # ------------------------------------------------------------------------------------------------ cameras
+    def _frame_faces(self, pedestrians_xy: np.ndarray):
+        """The frame's vertices and faces: the scene's boxes plus the pedestrians' prisms."""
+        m = len(pedestrians_xy)
+        if m == 0:
+            return (
+                self._box_verts,
+                self._box_faces,
+                self._box_face_obj,
+                self._box_normals,
+                self._box_offsets,
+                self._box_colours,
+            )
+        n_obj = len(self._box_centre)
+        pv = self._ped_verts[None, :, :] + np.c_[pedestrians_xy, np.zeros(m)][:, None, :]
+        nv = len(self._ped_verts)
+        pf = self._ped_faces[None, :, :] + (len(self._box_verts) + nv * np.arange(m))[:, None, None]
+        # Objects: body of pedestrian i is n_obj + 2 i, its head n_obj + 2 i + 1.
+        pobj = n_obj + 2 * np.arange(m)[:, None] + self._ped_part[None, :]
+        pn = np.broadcast_to(self._ped_normals, (m, *self._ped_normals.shape)).reshape(-1, 3)
+        pv = pv.reshape(-1, 3)
+        pf = pf.reshape(-1, 4)
+        verts = np.concatenate([self._box_verts, pv])
+        faces = np.concatenate([self._box_faces, pf])
+        poff = np.einsum("fj,fj->f", pn, verts[pf[:, 0]])
+        return (
+            verts,
+            faces,
+            np.concatenate([self._box_face_obj, pobj.reshape(-1)]),
+            np.concatenate([self._box_normals, pn]),
+            np.concatenate([self._box_offsets, poff]),
+            np.concatenate([self._box_colours, np.tile(self._ped_colours, (m, 1))]),
+        )
+
+    def _object_distances(self, cam_xy: np.ndarray, pedestrians_xy: np.ndarray) -> np.ndarray:
+        """2D distance (C, objects) from each camera to the footprint of each box piece and pedestrian part."""
+        d = cam_xy[:, None, :] - self._box_centre[None, :, :]
+        lx = d[..., 0] * self._box_cos + d[..., 1] * self._box_sin
+        ly = -d[..., 0] * self._box_sin + d[..., 1] * self._box_cos
+        ex = np.maximum(np.abs(lx) - self._box_half[:, 0], 0.0)
+        ey = np.maximum(np.abs(ly) - self._box_half[:, 1], 0.0)
+        dist = np.hypot(ex, ey)
+        if len(pedestrians_xy) == 0:
+            return dist
+        r = np.linalg.norm(cam_xy[:, None, :] - pedestrians_xy[None, :, :], axis=-1)
+        body = np.maximum(r - PEDESTRIAN_RADIUS, 0.0)
+        # The head sits on the body: draw it just after the body so that it covers the body's top seen from above.
+        ped = np.stack([body, body - 1e-3], axis=-1).reshape(len(cam_xy), -1)
+        return np.concatenate([dist, ped], axis=1)
+
+    def render_cameras(
+        self,
+        ego_pose: tuple[float, float, float],
+        pedestrians_xy: np.ndarray,
+        depth: bool = False,
+    ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray] | None]:
+        """Render every rig camera.
+
+        Args:
+            ego_pose: (x, y, yaw) of the ego body centre in the world frame.
+            pedestrians_xy: (M, 2) world positions of the active pedestrians (M may be 0).
+            depth: also return z-depth images.
+
+        Returns:
+            pixels: name -> uint8 (H, W, 3) RGB.
+            depth: name -> float32 (H, W) z-depth along the optical axis in metres, ``MAX_DEPTH`` (1000) for the sky
+                and capped there; None unless ``depth``.
+        """
+        peds = np.asarray(pedestrians_xy, dtype=np.float64).reshape(-1, 2)
+        x, y, yaw = float(ego_pose[0]), float(ego_pose[1]), float(ego_pose[2])
+        rz = yaw_matrix(yaw)
+        rot = rz @ self._rot_ce  # (C, 3, 3) camera -> world
+        pos = self._pos_ce @ rz.T + np.array([x, y, 0.0])  # (C, 3)
+        verts, faces, face_obj, normals, offsets, colours = self._frame_faces(peds)
+        n_cam = len(self._cams)
+        # Every vertex into every camera at once: p_cam = (p - pos) R = p R - pos R.
+        rcat = rot.transpose(1, 0, 2).reshape(3, 3 * n_cam)
+        shift = np.einsum("cj,cjk->ck", pos, rot)
+        pc = (verts @ rcat).reshape(-1, n_cam, 3).transpose(1, 0, 2) - shift[:, None, :]
+        facing = (normals @ pos.T).T > offsets[None, :]  # (C, F) back-face culling
+        dist = self._object_distances(pos[:, :2], peds)[:, face_obj]  # (C, F)
+        candidates = facing & (dist < self.max_range)
+        pixels: dict[str, np.ndarray] = {}
+        depths: dict[str, np.ndarray] | None = {} if depth else None
+        for ci, cam in enumerate(self._cams):
+            img = np.empty((self.height, self.width, 3), dtype=np.uint8)
+            h0 = cam.horizon_row
+            img[:h0] = cam.sky
+            if h0 < self.height:
+                m = self._ground_from_world @ np.array(
+                    [[-pos[ci, 2], 0.0, pos[ci, 0]], [0.0, -pos[ci, 2], pos[ci, 1]], [0.0, 0.0, 1.0]]
+                ) @ rz @ cam.ground_map
+                cv2.warpPerspective(
+                    self._ground,
+                    m,
+                    (self.width, self.height - h0),
+                    dst=img[h0:],
+                    flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                    borderMode=cv2.BORDER_CONSTANT,
+                    borderValue=OUTSIDE,
+                )
+            ids = np.zeros((self.height, self.width), dtype=np.int32) if depth else None
+            drawn = self._draw_faces(img, ids, cam, pc[ci], faces, colours, dist[ci], candidates[ci])
+            pixels[cam.spec.name] = img
+            if depths is not None:
+                depths[cam.spec.name] = self._depth_image(cam, ids, drawn, pc[ci], faces, normals, rot[ci])
+        return pixels, depths
+
+    def _draw_faces(
+        self,
+        img: np.ndarray,
+        ids: np.ndarray | None,
+        cam: _Camera,
+        pc: np.ndarray,
+        faces: np.ndarray,
+        colours: np.ndarray,
+        dist: np.ndarray,
+        candidates: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Painter's fill of one camera's faces; returns the drawn face indices (far to near) and their clipped
+        camera-frame z range (D, 2). ``ids`` (if given) receives 1 + the position in that list."""
+        fidx = np.flatnonzero(candidates)
+        q = pc[faces[fidx]]  # (F, 4, 3) camera-frame face vertices
+        qx, qy, qz = q[..., 0], q[..., 1], q[..., 2]
+        tx, ty = cam.tan_x * qz, cam.tan_y * qz
+        # Frustum culling: a convex face is outside when all its vertices are outside the same plane.
+        out = (
+            (qz < NEAR_PLANE).all(1)
+            | (qx > tx).all(1)
+            | (qx < -tx).all(1)
+            | (qy > ty).all(1)
+            | (qy < -ty).all(1)
+        )
+        keep = np.flatnonzero(~out)
+        keep = keep[np.argsort(-dist[fidx[keep]], kind="stable")]
+        fidx, q, qz = fidx[keep], q[keep], qz[keep]
+        k = cam.k
+        fx, fy, cx, cy = k[0, 0], k[1, 1], k[0, 2] - 0.5, k[1, 2] - 0.5  # OpenCV draws with pixel centres at integers
+        zs = np.maximum(qz, NEAR_PLANE)
+        fixed = np.empty((len(q), 4, 2), dtype=np.int32)
+        np.rint((q[..., 0] / zs * fx + cx) * _ONE, out=fixed[..., 0], casting="unsafe")
+        np.rint((q[..., 1] / zs * fy + cy) * _ONE, out=fixed[..., 1], casting="unsafe")
+        clip = (qz < NEAR_PLANE).any(1).tolist()
+        cols = colours[fidx].tolist()
+        zrange = np.stack([zs.min(1), qz.max(1)], axis=1)
+        fill = cv2.fillConvexPoly
+        line8 = cv2.LINE_8
+        for i, (poly, col, needs_clip) in enumerate(zip(fixed, cols, clip, strict=True)):
+            if needs_clip:
+                cq = clip_polygon_near(q[i])
+                if len(cq) < 3:
+                    continue
+                poly = np.rint(
+                    np.stack([cq[:, 0] / cq[:, 2] * fx + cx, cq[:, 1] / cq[:, 2] * fy + cy], axis=1) * _ONE
+                ).astype(np.int32)
+            fill(img, poly, col, line8, _SHIFT)
+            if ids is not None:
+                fill(ids, poly, i + 1, line8, _SHIFT)
+        return fidx, zrange
+
+    def _depth_image(
+        self,
+        cam: _Camera,
+        ids: np.ndarray,
+        drawn: tuple[np.ndarray, np.ndarray],
+        pc: np.ndarray,
+        faces: np.ndarray,
+        normals: np.ndarray,
+        rot: np.ndarray,
+    ) -> np.ndarray:
+        """z-depth (H, W) float32 of what ``_draw_faces`` drew: the ground's, or the plane of the face in ``ids``."""
+        fidx, zrange = drawn
+        out = cam.ground_depth.copy()
+        hit = ids > 0
+        if not hit.any():
+            return out
+        # Face plane in the camera frame: n . p = d. On the ray p = z (xn, yn, 1): 1/z = (n_x xn + n_y yn + n_z) / d.
+        n_c = normals[fidx] @ rot  # R^T n for each face
+        d = np.einsum("fj,fj->f", n_c, pc[faces[fidx, 0]])
+        coef = n_c / d[:, None]
+        rows, cols_ = np.nonzero(hit)
+        k = ids[rows, cols_] - 1
+        inv = coef[k, 0] * cam.xn[cols_] + coef[k, 1] * cam.yn[rows] + coef[k, 2]
+        with np.errstate(divide="ignore"):
+            z = 1.0 / inv
+        # Pixels on a face's rim may lie just off the face (the filler is inclusive): keep them on the face's z range.
+        z = np.clip(np.where(inv > 0, z, zrange[k, 1]), zrange[k, 0], zrange[k, 1])
+        out[rows, cols_] = np.minimum(z, MAX_DEPTH)
+        return out
+
+    # ------------------------------------------------------------------------------------------------ BEV
+    def render_bev(self, ego_pose: tuple[float, float, float], pedestrians_xy: np.ndarray) -> np.ndarray:
+        """Ground-truth BEV raster around the ego.
+
+        Args:
+            ego_pose: (x, y, yaw) of the ego body centre in the world frame.
+            pedestrians_xy: (M, 2) world positions of the active pedestrians.
+
+        Returns:
+            uint8 (len(BEV_CLASSES), rows, cols) binary masks (0/1) in the ``BevSpec`` convention (row index grows
+            with ego x, column with ego y): ego footprint, parked vehicles, pedestrian discs of
+            ``PEDESTRIAN_RADIUS``, the target slot rectangle, obstacles (walls, kerbs, planters). A cell is set
+            when the shape covers its centre or passes within about half a cell of it (OpenCV's inclusive filler).
+        """
+        x, y, yaw = float(ego_pose[0]), float(ego_pose[1]), float(ego_pose[2])
+        c, s = math.cos(yaw), math.sin(yaw)
+        rot = np.array([[c, s], [-s, c]])  # world -> ego for row vectors: (p - t) @ rot.T
+        origin = np.array([x, y])
+        bev = np.zeros((len(BEV_CLASSES), *self._bev_shape), dtype=np.uint8)
+        bev[BEV_CLASSES.index("ego")] = self._bev_ego
+        line8 = cv2.LINE_8
+        if len(self._bev_fp):
+            near = np.hypot(*(self._bev_centre - origin).T) - self._bev_radius < self._bev_reach
+            idx = np.flatnonzero(near)
+            if len(idx):
+                pts = self._bev_fixed((self._bev_fp[idx] - origin) @ rot.T)
+                for poly, ch in zip(pts, self._bev_channel[idx].tolist(), strict=True):
+                    cv2.fillConvexPoly(bev[ch], poly, 1, line8, _SHIFT)
+        t = self.scene.target
+        if math.hypot(t.x - x, t.y - y) - self._bev_target_radius < self._bev_reach:
+            cv2.fillConvexPoly(
+                bev[BEV_CLASSES.index("target")], self._bev_fixed((self._bev_target - origin) @ rot.T), 1, line8, _SHIFT
+            )
+        peds = np.asarray(pedestrians_xy, dtype=np.float64).reshape(-1, 2)
+        if len(peds):
+            centres = self._bev_fixed((peds - origin) @ rot.T).tolist()
+            radius = int(round(PEDESTRIAN_RADIUS / self.bev_spec.resolution * _ONE))
+            channel = bev[BEV_CLASSES.index("pedestrian")]
+            for cpt in centres:
+                cv2.circle(channel, cpt, radius, 1, -1, line8, _SHIFT)
+        return bev
+
+    # ------------------------------------------------------------------------------------------------ top view
+    def render_top_view(
+        self,
+        ego_pose: tuple[float, float, float],
+        ego_steer: float,
+        pedestrians_xy: np.ndarray,
+        size: int = 512,
+        extra_text: list[str] | None = None,
+        window: float | None = 30.0,
+    ) -> np.ndarray:
+        """A north-up top-down picture for ``env.render()``.
+
+        Args:
+            ego_pose: (x, y, yaw) of the ego body centre in the world frame.
+            ego_steer: road-wheel angle (rad, positive left), drawn on the front wheels.
+            pedestrians_xy: (M, 2) world positions of the active pedestrians.
+            size: side of the square output, pixels.
+            extra_text: lines written in the top-left corner.
+            window: side of the square world window around the ego, m (kept inside the map where the map is larger);
+                None shows the whole map, letterboxed.
+
+        Returns:
+            uint8 (size, size, 3) RGB.
+        """
+        x, y, yaw = float(ego_pose[0]), float(ego_pose[1]), float(ego_pose[2])
+        bx0, by0, bx1, by1 = self.scene.bounds
+        if window is None:
+            side = max(bx1 - bx0, by1 - by0) + 2.0
+            cx, cy = (bx0 + bx1) / 2.0, (by0 + by1) / 2.0
+        else:
+            side = float(window)
+            cx = _clamp_centre(x, bx0 - 1.0, bx1 + 1.0, side)
+            cy = _clamp_centre(y, by0 - 1.0, by1 + 1.0, side)
+        frame = GroundFrame(cx - side / 2.0, cy + side / 2.0, side / size, size, size)
+        # Texture pixel -> view pixel, an affine map: view <- world <- texture.
+        tex_to_view = frame.world_to_pixel() @ np.linalg.inv(self._ground_from_world)
+        if window is None:
+            # The whole map does not move: shrink the texture with area averaging once per size and keep it.
+            if size not in self._top_cache:
+                scale = self._ground_frame.res / frame.res
+                small = cv2.resize(self._ground, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+                m = tex_to_view @ np.diag([1.0 / scale, 1.0 / scale, 1.0])
+                self._top_cache[size] = cv2.warpAffine(
+                    small, m[:2], (size, size), flags=cv2.INTER_LINEAR, borderValue=OUTSIDE
+                )
+            img = self._top_cache[size].copy()
+        else:
+            img = cv2.warpAffine(
+                self._ground, tex_to_view[:2], (size, size), flags=cv2.INTER_LINEAR, borderValue=OUTSIDE
+            )
+        aa = cv2.LINE_AA
+        for b in self.scene.boxes:
+            poly = frame.to_fixed(footprint(b.x, b.y, b.yaw, b.length, b.width))
+            cv2.fillConvexPoly(img, poly, b.color, aa, _SHIFT)
+            cv2.polylines(img, [poly], True, (30, 30, 30), 1, aa, _SHIFT)
+        peds = np.asarray(pedestrians_xy, dtype=np.float64).reshape(-1, 2)
+        r_px = max(2, int(round(PEDESTRIAN_RADIUS / frame.res)))
+        for p in frame.to_fixed(peds).tolist():
+            cv2.circle(img, p, r_px << _SHIFT, PED_CLOTHES, -1, aa, _SHIFT)
+            cv2.circle(img, p, r_px << _SHIFT, PED_SKIN, max(1, r_px // 3), aa, _SHIFT)
+        self._draw_ego(img, frame, x, y, yaw, ego_steer)
+        for i, text in enumerate(extra_text or []):
+            org = (6, 18 + 18 * i)
+            cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 3, aa)
+            cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, aa)
+        return img
+
+    def _draw_ego(self, img: np.ndarray, frame: GroundFrame, x: float, y: float, yaw: float, steer: float) -> None:
+        """Ego body in ``EGO_COLOUR`` with a white arrow along its heading and its front wheels turned by ``steer``."""
+        p = self.ego_params
+        aa = cv2.LINE_AA
+        c, s = math.cos(yaw), math.sin(yaw)
+        rot = np.array([[c, -s], [s, c]])
+        origin = np.array([x, y])
+        wheel_l, wheel_w = 0.7, 0.25
+        half_track = p.width / 2.0 - 0.2
+        axle = p.wheelbase / 2.0
+        for ax, wheel_yaw in ((-axle, 0.0), (axle, steer)):
+            for side in (-half_track, half_track):
+                centre = rot @ np.array([ax, side]) + origin
+                wheel = footprint(centre[0], centre[1], yaw + wheel_yaw, wheel_l, wheel_w)
+                cv2.fillConvexPoly(img, frame.to_fixed(wheel), (20, 20, 20), aa, _SHIFT)
+        body = frame.to_fixed(footprint(x, y, yaw, p.length, p.width))
+        cv2.fillConvexPoly(img, body, EGO_COLOUR, aa, _SHIFT)
+        cv2.polylines(img, [body], True, (255, 255, 255), 1, aa, _SHIFT)
+        hl, hw = p.length / 2.0, p.width / 2.0
+        arrow = np.array([[hl - 0.2, 0.0], [hl - 1.3, 0.55 * hw], [hl - 1.3, -0.55 * hw]]) @ rot.T + origin
+        cv2.fillConvexPoly(img, frame.to_fixed(arrow), (255, 255, 255), aa, _SHIFT)
+
+
+def _clamp_centre(c: float, lo: float, hi: float, side: float) -> float:
+    """Centre of a window of ``side`` around ``c`` moved to stay within [lo, hi] (centred if [lo, hi] is smaller)."""
+    if hi - lo <= side:
+        return (lo + hi) / 2.0
+    return min(max(c, lo + side / 2.0), hi - side / 2.0)

@@ -1,0 +1,266 @@
+"""Configuration of the ParkFormer policy (LeRobot policy type ``parkformer``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from gym_parking.action_bins import DEFAULT_ACTION_BINS, ActionBins
+from gym_parking.features import (
+    OBS_BEV,
+    OBS_GOAL,
+    OBS_IMAGE_PREFIX,
+    OBS_PEDESTRIANS,
+    OBS_STATE,
+)
+from gym_parking.rig import CAMERA_NAMES, BevSpec
+from lerobot.configs import NormalizationMode, PreTrainedConfig
+from lerobot.optim import AdamWConfig
+
+PERCEPTIONS = ("cameras", "bev_gt")
+GOAL_FUSIONS = ("cross_attention", "concat")
+BACKBONES = ("compact", "efficientnet_b0", "efficientnet_b2", "efficientnet_b4")
+DECODINGS = ("greedy", "sample")
+
+
+@PreTrainedConfig.register_subclass("parkformer")
+@dataclass
+class ParkformerConfig(PreTrainedConfig):
+    """Configuration of ParkFormer (transformer-based end-to-end parking with pedestrian and goal reasoning).
+
+    The defaults are the CPU-sized model (64 x 64 BEV at 0.3125 m, d_model 128 + 32, 2 + 2 transformer layers)
+    that runs closed loop at 10 Hz on two CPU threads. The paper-sized model is ``configs/parkformer_paper.json``:
+    200 x 200 BEV at 0.1 m, 48 depth bins, d_model 256 + 64, 4 + 4 layers, 8 heads.
+
+    Inputs (see :mod:`gym_parking.features`): four cameras ``observation.images.*`` (or ``observation.bev`` with
+    ``perception="bev_gt"``), ``observation.state`` (4,), ``observation.goal`` (3,), ``observation.pedestrians``
+    (K, H, 7); training-only targets ``observation.pedestrians_future``, ``observation.depth``,
+    ``observation.bev``. Output: ``action`` (3,) = [throttle_brake, steer, reverse], predicted as tokens over
+    ``n_future_steps`` steps.
+
+    Normalization: images stay in [0, 1] (IDENTITY; the backbone centres them with fixed constants),
+    ``observation.state`` is MEAN_STD, and every other observation (goal, pedestrians, BEV, depth) is left as is
+    because its geometry matters: the model divides metres by fixed constants (``goal_scale_m``,
+    ``ped_pos_scale`` ...) instead. Actions are IDENTITY: they are tokenized over the dataset's bins.
+    """
+
+    # --- Chunking -----------------------------------------------------------------------------------------
+    n_obs_steps: int = 1
+    n_future_steps: int = 4
+    """T + 1: control steps predicted per call (E2E Parking: 4). The batch's ``action`` is (B, n_future_steps, 3)."""
+    n_action_steps: int = 1
+    """Steps executed from one prediction before predicting again (1 = execute the first step, as E2E Parking)."""
+
+    normalization_mapping: dict[str, NormalizationMode] = field(
+        default_factory=lambda: {
+            "VISUAL": NormalizationMode.IDENTITY,
+            "STATE": NormalizationMode.MEAN_STD,
+            "ACTION": NormalizationMode.IDENTITY,
+        }
+    )
+    normalized_observation_keys: list[str] = field(default_factory=lambda: [OBS_STATE])
+    """The only observation keys the preprocessor normalizes (with the STATE mode); the rest keep their units."""
+
+    # --- Perception ---------------------------------------------------------------------------------------
+    perception: str = "cameras"
+    """"cameras": LSS from the surround cameras (the paper). "bev_gt": the recorded ground-truth BEV raster
+    ``observation.bev`` replaces the camera BEV (perception upper bound / fast CPU path)."""
+    camera_names: list[str] = field(default_factory=lambda: list(CAMERA_NAMES))
+    backbone: str = "compact"
+    """"compact" (from scratch) or a torchvision EfficientNet (the paper: pretrained efficientnet_b4)."""
+    backbone_channels: list[int] = field(default_factory=lambda: [16, 32, 64])
+    """Stage widths of the compact backbone (strides 2, 4, 8)."""
+    backbone_weights_path: str | None = None
+    """Optional torchvision state_dict file for an EfficientNet backbone (nothing is downloaded)."""
+    depth_bins: int = 48
+    depth_min: float = 0.5
+    depth_max: float = 12.5
+    """Depth bins: ``depth_bins`` uniform bins over [depth_min, depth_max) m (E2E Parking: 48 over 0.5-12.5)."""
+    lift_channels: int = 32
+    """Context channels lifted per frustum point (the BEV feature map's channels)."""
+    lift_z_min: float = -1.0
+    lift_z_max: float = 3.0
+    """Frustum points outside this ego-frame height band (m) are dropped (below the ground / above the scene)."""
+    bev_x_min: float = -10.0
+    bev_x_max: float = 10.0
+    bev_y_min: float = -10.0
+    bev_y_max: float = 10.0
+    bev_resolution: float = 0.3125
+    """BEV grid (BevSpec convention). Paper: [-10, 10] m at 0.1 m (200 x 200); CPU default 64 x 64."""
+    bev_channels: list[int] = field(default_factory=lambda: [48, 96])
+    """BEV CNN stage widths, each stage a stride-2 conv + residual block."""
+    token_grid: int = 16
+    """BEV tokens form a token_grid x token_grid grid (16 x 16 = 256 tokens, as in E2E Parking)."""
+
+    # --- Goal ---------------------------------------------------------------------------------------------
+    goal_fusion: str = "cross_attention"
+    """"cross_attention": goal MLP -> query over the BEV tokens (the paper). "concat": a 0.8 m square at the
+    goal as an extra BEV channel, no goal attention (E2E Parking's target channel, the "target concat" ablation)."""
+    goal_scale_m: float = 10.0
+    """Goal x, y are divided by this (the BEV half-range); psi enters as (cos, sin)."""
+    goal_square_m: float = 0.8
+
+    # --- Ego and pedestrians ------------------------------------------------------------------------------
+    use_pedestrians: bool = True
+    """False: the "w/o pedestrian" ablation (no pedestrian predictor, no ego-pedestrian attention)."""
+    ego_state_indices: list[int] = field(default_factory=lambda: [0, 1, 2, 3])
+    """Entries of observation.state fed to the ego MLP. The paper uses speed and acceleration ([0, 1]); our world
+    also has a steering-rate limit and stop-to-shift gears, so the current steer angle and gear are included."""
+    d_motion: int = 32
+    """Width of the motion-context tokens (paper: 64)."""
+    ped_hidden: int = 32
+    """GRU hidden size of the pedestrian predictor (ParkFormer's code: 32)."""
+    ped_future_steps: int = 10
+    ped_teacher_forcing: float = 0.5
+    ped_pos_scale: float = 10.0
+    ped_vel_scale: float = 2.0
+    ped_acc_scale: float = 5.0
+    """Fixed divisors (m, m/s, m/s^2) of the pedestrian features; isotropic so directions are preserved."""
+    n_motion_layers: int = 2
+    """Ego-pedestrian cross-attention blocks (ParkFormer's code: 4)."""
+    n_motion_heads: int = 4
+    """Heads of the ego-pedestrian attention (ParkFormer's code: 8 over 64 dims)."""
+
+    # --- Transformer --------------------------------------------------------------------------------------
+    d_model: int = 128
+    """Width of the BEV tokens (paper: 256). The fused tokens are d_model + d_motion wide."""
+    n_heads: int = 8
+    n_encoder_layers: int = 2
+    n_decoder_layers: int = 2
+    dim_feedforward: int = 320
+    dropout: float = 0.1
+
+    # --- Decoding -----------------------------------------------------------------------------------------
+    decoding: str = "greedy"
+    """"greedy" (argmax) or "sample" (softmax sampling with ``temperature``)."""
+    temperature: float = 1.0
+
+    # --- Losses -------------------------------------------------------------------------------------------
+    ped_loss_weight: float = 1.0
+    """Weight of the pedestrian trajectory loss (needs observation.pedestrians_future in the batch)."""
+    depth_loss_weight: float = 0.0
+    """Weight of the auxiliary depth CE (needs observation.depth; cameras only). E2E Parking trains with it."""
+    bev_seg_loss_weight: float = 0.0
+    """Weight of the auxiliary BEV-segmentation BCE (needs observation.bev; cameras only)."""
+    bev_seg_pos_weight: list[float] = field(default_factory=lambda: [1.0, 2.0, 2.0, 2.0, 1.0])
+    """BCE positive-class weights per BEV class (ego, vehicle, pedestrian, target, obstacle)."""
+
+    # --- Action bins (the tokenizer is rebuilt from these; checkpoints are self-contained) ----------------
+    throttle_brake_bins: list[float] = field(default_factory=lambda: list(DEFAULT_ACTION_BINS.throttle_brake))
+    steer_bins: list[float] = field(default_factory=lambda: list(DEFAULT_ACTION_BINS.steer))
+    reverse_bins: list[float] = field(default_factory=lambda: list(DEFAULT_ACTION_BINS.reverse))
+    action_bins_from_dataset: bool = True
+    """When the policy is made from a dataset, replace the bins above by ``<root>/meta/action_bins.json``."""
+
+    # --- Optimizer ----------------------------------------------------------------------------------------
+    optimizer_lr: float = 1e-4
+    optimizer_weight_decay: float = 1e-4
+    optimizer_grad_clip_norm: float = 10.0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name, value, allowed in (
+            ("perception", self.perception, PERCEPTIONS),
+            ("goal_fusion", self.goal_fusion, GOAL_FUSIONS),
+            ("backbone", self.backbone, BACKBONES),
+            ("decoding", self.decoding, DECODINGS),
+        ):
+            if value not in allowed:
+                raise ValueError(f"ParkformerConfig.{name} must be one of {allowed}, got {value!r}")
+        if not 1 <= self.n_action_steps <= self.n_future_steps:
+            raise ValueError(
+                f"n_action_steps must be in [1, n_future_steps={self.n_future_steps}], got {self.n_action_steps}"
+            )
+        if self.n_obs_steps != 1:
+            raise ValueError(f"ParkFormer uses the current observation only; got n_obs_steps={self.n_obs_steps}")
+        if (self.d_model + self.d_motion) % self.n_heads:
+            raise ValueError(f"d_model + d_motion must be divisible by n_heads={self.n_heads}")
+        if self.d_motion % self.n_motion_heads:
+            raise ValueError(f"d_motion must be divisible by n_motion_heads={self.n_motion_heads}")
+        if self.d_model % 4 or self.d_motion % 2:
+            raise ValueError("d_model must be divisible by 4 and d_motion by 2 (sine-cosine encodings)")
+        if len(self.backbone_channels) != 3:
+            raise ValueError(f"backbone_channels needs 3 stage widths, got {self.backbone_channels}")
+        if self.temperature <= 0:
+            raise ValueError(f"temperature must be > 0, got {self.temperature}")
+        self.action_bins  # noqa: B018  (validates the bin lists)
+        self.bev_spec  # noqa: B018
+
+    # --- Derived ------------------------------------------------------------------------------------------
+    @property
+    def action_bins(self) -> ActionBins:
+        return ActionBins(
+            throttle_brake=tuple(self.throttle_brake_bins),
+            steer=tuple(self.steer_bins),
+            reverse=tuple(self.reverse_bins),
+        )
+
+    def set_action_bins(self, bins: ActionBins) -> None:
+        self.throttle_brake_bins = list(bins.throttle_brake)
+        self.steer_bins = list(bins.steer)
+        self.reverse_bins = list(bins.reverse)
+
+    @property
+    def bev_spec(self) -> BevSpec:
+        return BevSpec(self.bev_x_min, self.bev_x_max, self.bev_y_min, self.bev_y_max, self.bev_resolution)
+
+    @property
+    def camera_keys(self) -> list[str]:
+        return [f"{OBS_IMAGE_PREFIX}{name}" for name in self.camera_names]
+
+    def required_input_keys(self) -> list[str]:
+        """Observation keys every forward / select_action batch must hold."""
+        keys = self.camera_keys if self.perception == "cameras" else [OBS_BEV]
+        keys = [*keys, OBS_STATE, OBS_GOAL]
+        if self.use_pedestrians:
+            keys.append(OBS_PEDESTRIANS)
+        return keys
+
+    # --- LeRobot's PreTrainedConfig interface --------------------------------------------------------------
+    def get_optimizer_preset(self) -> AdamWConfig:
+        return AdamWConfig(
+            lr=self.optimizer_lr,
+            weight_decay=self.optimizer_weight_decay,
+            grad_clip_norm=self.optimizer_grad_clip_norm,
+        )
+
+    def get_scheduler_preset(self) -> None:
+        return None
+
+    def validate_features(self) -> None:
+        missing = [k for k in self.required_input_keys() if k not in (self.input_features or {})]
+        if missing:
+            raise ValueError(
+                f"ParkFormer (perception={self.perception!r}, use_pedestrians={self.use_pedestrians}) needs the "
+                f"input features {missing}; the dataset/env provides {sorted(self.input_features or {})}"
+            )
+        if self.perception == "cameras":
+            shapes = {tuple(self.input_features[k].shape) for k in self.camera_keys}
+            if len(shapes) != 1:
+                raise ValueError(f"All cameras must share one shape, got {shapes}")
+            (shape,) = shapes
+            if len(shape) != 3 or shape[0] != 3 or shape[1] % 8 or shape[2] % 8:
+                raise ValueError(f"Camera features must be (3, H, W) with H, W divisible by 8, got {shape}")
+        if self.action_feature is not None and tuple(self.action_feature.shape) != (3,):
+            raise ValueError(f"ParkFormer's action is (3,) [throttle_brake, steer, reverse], got {self.action_feature.shape}")
+
+    @property
+    def image_size(self) -> tuple[int, int]:
+        """(H, W) of the cameras, read from the input features (default 128 x 128 when unknown)."""
+        for key in self.camera_keys:
+            ft = (self.input_features or {}).get(key)
+            if ft is not None:
+                return int(ft.shape[1]), int(ft.shape[2])
+        return (128, 128)
+
+    @property
+    def observation_delta_indices(self) -> None:
+        return None
+
+    @property
+    def action_delta_indices(self) -> list[int]:
+        return list(range(self.n_future_steps))
+
+    @property
+    def reward_delta_indices(self) -> None:
+        return None
+

@@ -1,0 +1,643 @@
+"""ParkFormer: transformer-based end-to-end parking with goal-conditioned BEV attention and pedestrian reasoning.
+
+Data flow (B = batch, N = token_grid^2 BEV tokens, D = d_model + d_motion)::
+
+    cameras (B, 4, 3, H, W) --backbone--> (B, 4, C, H/8, W/8) --LiftSplat--> BEV (B, C_lift, rows, cols)
+      [perception="bev_gt": the recorded raster (B, 5, rows, cols) instead]
+      [goal_fusion="concat": + a goal-square channel]
+    BEV --BevEncoder--> tokens (B, N, d_model) + 2D sine-cosine encoding
+      --GoalBevAttention(goal)--> goal-aware tokens (B, N, d_model)          [goal_fusion="cross_attention"]
+    state, pedestrians --EgoPedestrianEncoder--> motion context (B, N, d_motion), predicted trajectories
+    concat(features) + learnable positions --FusionEncoder--> memory (B, N, D)
+    [BOS, a_0, s_0, g_0, ..., EOS] --ControlDecoder(memory)--> logits (B, 3 (T+1) + 1, vocab)
+
+``ParkformerPolicy`` is the LeRobot policy around ``ParkformerModel``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections import deque
+from typing import Any
+
+import torch
+import torch.nn.functional as F  # noqa: N812
+from gym_parking.action_bins import ActionBins
+from gym_parking.features import (
+    ACTION,
+    GOAL_DIM,
+    NUM_BEV_CLASSES,
+    OBS_BEV,
+    OBS_DEPTH,
+    OBS_GOAL,
+    OBS_PEDESTRIANS,
+    OBS_PEDESTRIANS_FUTURE,
+    OBS_STATE,
+    PED_FEATURES,
+)
+from lerobot.policies.pretrained import PreTrainedPolicy
+from torch import Tensor, nn
+
+from .configuration_parkformer import ParkformerConfig
+from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
+from .lss import (
+    IMAGE_STRIDE,
+    BevEncoder,
+    CompactBackbone,
+    EfficientNetBackbone,
+    LiftSplat,
+    select_rig,
+)
+from .pedestrian import PedestrianPredictor, trajectory_loss
+from .tokenizer import ControlTokenizer
+
+logger = logging.getLogger(__name__)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Goal encoder
+# ---------------------------------------------------------------------------------------------------------------
+
+
+def goal_features(goal: Tensor, scale_m: float) -> Tensor:
+    """goal (B, 3) = (x, y, psi) -> (B, 4) = (x / s, y / s, cos psi, sin psi): geometry kept, yaw wrap-free."""
+    return torch.stack(
+        [goal[:, 0] / scale_m, goal[:, 1] / scale_m, torch.cos(goal[:, 2]), torch.sin(goal[:, 2])], dim=-1
+    )
+
+
+class GoalBevAttention(nn.Module):
+    """Goal-conditioned cross-attention over the BEV tokens (paper III-C).
+
+    tokens (B, N, d) (with positional encoding), goal (B, 3) -> goal-aware tokens (B, N, d),
+    attention weights (B, heads, N).
+
+    The goal MLP gives the query T_g; keys and values are the BEV tokens. One query per head yields an attention
+    map over the BEV (what the paper visualizes) and a goal context vector. The goal-aware token i is
+    ``LN(x_i + W_o ctx + T_g + W_a (N alpha_i))``: every token receives what the goal read from the scene and the
+    goal itself, plus its own per-head goal relevance ``alpha_i`` (scaled by N to be O(1)), so the emphasis of the
+    attention map is carried token by token into the fusion encoder. A feed-forward block follows.
+    """
+
+    def __init__(self, dim: int, n_heads: int, ff_dim: int, dropout: float, goal_scale_m: float) -> None:
+        super().__init__()
+        self.n_heads = n_heads
+        self.goal_scale_m = goal_scale_m
+        self.goal_mlp = MLP(4, dim, dim)
+        self.q_proj = nn.Linear(dim, dim)
+        self.kv_proj = nn.Linear(dim, 2 * dim)
+        self.out_proj = nn.Linear(dim, dim)
+        self.score_proj = nn.Linear(n_heads, dim)
+        self.norm1 = nn.LayerNorm(dim)
+        self.ff = nn.Sequential(nn.Linear(dim, ff_dim), nn.ReLU(inplace=True), nn.Linear(ff_dim, dim))
+        self.norm2 = nn.LayerNorm(dim)
+        self.dropout = nn.Dropout(dropout)
+
+    def forward(self, tokens: Tensor, goal: Tensor) -> tuple[Tensor, Tensor]:
+        b, n, d = tokens.shape
+        h, dh = self.n_heads, d // self.n_heads
+        t_g = self.goal_mlp(goal_features(goal, self.goal_scale_m))  # (B, d)
+        q = self.q_proj(t_g).view(b, h, 1, dh)
+        k, v = self.kv_proj(tokens).view(b, n, 2, h, dh).permute(2, 0, 3, 1, 4)  # (B, h, N, dh) each
+        attn = torch.softmax((q @ k.transpose(-1, -2)) / math.sqrt(dh), dim=-1)  # (B, h, 1, N)
+        ctx = self.out_proj((attn @ v).reshape(b, 1, d))  # (B, 1, d)
+        scores = attn[:, :, 0].transpose(1, 2) * n  # (B, N, h)
+        x = self.norm1(tokens + self.dropout(ctx + t_g[:, None]) + self.score_proj(scores))
+        x = self.norm2(x + self.dropout(self.ff(x)))
+        return x, attn[:, :, 0]
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Ego-pedestrian encoder
+# ---------------------------------------------------------------------------------------------------------------
+
+
+class EgoPedestrianEncoder(nn.Module):
+    """Motion context from the ego state and the predicted pedestrian futures (paper III-D).
+
+    state (B, S), pedestrians (B, K, H, 7), future (B, K, F, 3) or None ->
+        motion tokens (B, n_tokens, d_motion), predicted positions (B, K, F, 2) or None, present (B, K) or None.
+
+    Ego (the ``ego_state_indices`` of the normalized state) -> MLP -> one embedding, broadcast to ``n_tokens``
+    tokens with a 1D sine-cosine encoding (so that each BEV token gets its own ego query). With pedestrians,
+    ``n_motion_layers`` cross-attention blocks use these ego tokens as queries and the predicted pedestrian
+    embeddings (+ a projection of the predicted position + a sine-cosine encoding of the future step) as keys and
+    values. A learned "no pedestrian" key is always present so a scene without pedestrians attends to it instead
+    of to nothing. ``use_pedestrians=False`` skips the predictor and the attention entirely.
+    """
+
+    def __init__(self, config: ParkformerConfig, n_tokens: int) -> None:
+        super().__init__()
+        d = config.d_motion
+        self.state_index = list(config.ego_state_indices)
+        self.use_pedestrians = config.use_pedestrians
+        self.ego_mlp = MLP(len(self.state_index), d, d)
+        self.register_buffer("ego_pe", sincos_1d(n_tokens, d), persistent=False)
+        self.ego_norm = nn.LayerNorm(d)
+        if self.use_pedestrians:
+            self.predictor = PedestrianPredictor(
+                hidden_dim=config.ped_hidden,
+                out_dim=d,
+                future_steps=config.ped_future_steps,
+                pos_scale=config.ped_pos_scale,
+                vel_scale=config.ped_vel_scale,
+                acc_scale=config.ped_acc_scale,
+                teacher_forcing=config.ped_teacher_forcing,
+            )
+            self.pos_scale = config.ped_pos_scale
+            self.pos_embed = nn.Linear(2, d)
+            self.register_buffer("ped_pe", sincos_1d(config.ped_future_steps, d), persistent=False)
+            self.null_kv = nn.Parameter(torch.randn(1, 1, d) * 0.02)
+            self.blocks = nn.ModuleList(
+                [
+                    CrossAttentionBlock(d, config.n_motion_heads, 2 * d, config.dropout)
+                    for _ in range(config.n_motion_layers)
+                ]
+            )
+
+    def forward(
+        self, state: Tensor, pedestrians: Tensor | None, future: Tensor | None = None
+    ) -> tuple[Tensor, Tensor | None, Tensor | None]:
+        ego = self.ego_mlp(state[:, self.state_index])  # (B, d)
+        x = self.ego_norm(ego[:, None] + self.ego_pe)  # (B, n_tokens, d)
+        if not self.use_pedestrians:
+            return x, None, None
+        b, k = pedestrians.shape[:2]
+        pred, emb = self.predictor(pedestrians, future)  # (B, K, F, 2), (B, K, F, d)
+        kv = emb + self.pos_embed(pred / self.pos_scale) + self.ped_pe
+        kv = torch.cat([self.null_kv.expand(b, 1, -1), kv.reshape(b, -1, kv.shape[-1])], dim=1)
+        present = pedestrians[:, :, -1, PED_FEATURES - 1] > 0.5  # (B, K) exists now
+        absent = (~present)[:, :, None].expand(b, k, pred.shape[2]).reshape(b, -1)
+        key_padding = torch.cat([absent.new_zeros(b, 1), absent], dim=1)  # the null key is never masked
+        for block in self.blocks:
+            x = block(x, kv, key_padding_mask=key_padding)
+        return x, pred, present
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Control decoder with incremental (KV-cached) decoding
+# ---------------------------------------------------------------------------------------------------------------
+
+
+class DecoderLayer(nn.Module):
+    """Pre-norm transformer decoder layer whose self-attention can run incrementally.
+
+    x (B, L, D), memory keys/values (B, h, N, dh) each, cache (keys, values) of earlier positions or None ->
+    (B, L, D), updated cache. Without a cache the self-attention is causal over the L positions.
+    """
+
+    def __init__(self, dim: int, n_heads: int, ff_dim: int, dropout: float) -> None:
+        super().__init__()
+        self.n_heads = n_heads
+        self.dropout_p = dropout
+        self.norm1 = nn.LayerNorm(dim)
+        self.qkv = nn.Linear(dim, 3 * dim)
+        self.sa_out = nn.Linear(dim, dim)
+        self.norm2 = nn.LayerNorm(dim)
+        self.q_ca = nn.Linear(dim, dim)
+        self.kv_ca = nn.Linear(dim, 2 * dim)
+        self.ca_out = nn.Linear(dim, dim)
+        self.norm3 = nn.LayerNorm(dim)
+        self.ff = nn.Sequential(
+            nn.Linear(dim, ff_dim), nn.ReLU(inplace=True), nn.Dropout(dropout), nn.Linear(ff_dim, dim)
+        )
+        self.dropout = nn.Dropout(dropout)
+
+    def _heads(self, x: Tensor) -> Tensor:
+        b, n, d = x.shape
+        return x.view(b, n, self.n_heads, d // self.n_heads).transpose(1, 2)
+
+    def memory_kv(self, memory: Tensor) -> tuple[Tensor, Tensor]:
+        """memory (B, N, D) -> cross-attention keys and values (B, h, N, dh), computed once per sequence."""
+        k, v = self.kv_ca(memory).chunk(2, dim=-1)
+        return self._heads(k), self._heads(v)
+
+    def forward(
+        self, x: Tensor, mem_kv: tuple[Tensor, Tensor], cache: tuple[Tensor, Tensor] | None = None
+    ) -> tuple[Tensor, tuple[Tensor, Tensor]]:
+        b, seq, d = x.shape
+        p = self.dropout_p if self.training else 0.0
+        q, k, v = (self._heads(t) for t in self.qkv(self.norm1(x)).chunk(3, dim=-1))
+        if cache is not None:
+            k = torch.cat([cache[0], k], dim=2)
+            v = torch.cat([cache[1], v], dim=2)
+        # With a cache the new positions come last, so they may see everything cached (no mask needed for L = 1).
+        causal = cache is None and seq > 1
+        sa = F.scaled_dot_product_attention(q, k, v, dropout_p=p, is_causal=causal)
+        x = x + self.dropout(self.sa_out(sa.transpose(1, 2).reshape(b, seq, d)))
+        qc = self._heads(self.q_ca(self.norm2(x)))
+        ca = F.scaled_dot_product_attention(qc, mem_kv[0], mem_kv[1], dropout_p=p)
+        x = x + self.dropout(self.ca_out(ca.transpose(1, 2).reshape(b, seq, d)))
+        x = x + self.dropout(self.ff(self.norm3(x)))
+        return x, (k, v)
+
+
+class ControlDecoder(nn.Module):
+    """Autoregressive control-token decoder (paper III-E).
+
+    Teacher-forced: tokens (B, L), memory (B, N, D) -> logits (B, L, vocab).
+    Generation: memory -> tokens (B, n) with a KV cache: each step runs one position through the layers, so the
+    cost is linear in the sequence length; the memory's cross-attention keys/values are computed once.
+    """
+
+    def __init__(
+        self, vocab_size: int, max_len: int, dim: int, n_heads: int, ff_dim: int, n_layers: int, dropout: float
+    ) -> None:
+        super().__init__()
+        self.tok_emb = nn.Embedding(vocab_size, dim)
+        # The paper supplements the transformer with sinusoidal positional encodings.
+        self.register_buffer("pos", sincos_1d(max_len, dim), persistent=False)
+        self.layers = nn.ModuleList([DecoderLayer(dim, n_heads, ff_dim, dropout) for _ in range(n_layers)])
+        self.norm = nn.LayerNorm(dim)
+        self.head = nn.Linear(dim, vocab_size)
+        self.emb_dropout = nn.Dropout(dropout)
+
+    def forward(self, tokens: Tensor, memory: Tensor) -> Tensor:
+        x = self.emb_dropout(self.tok_emb(tokens) + self.pos[: tokens.shape[1]])
+        for layer in self.layers:
+            x, _ = layer(x, layer.memory_kv(memory))
+        return self.head(self.norm(x))
+
+    @torch.no_grad()
+    def generate(
+        self,
+        memory: Tensor,
+        bos_id: int,
+        allowed: Tensor,
+        n_tokens: int,
+        sample: bool = False,
+        temperature: float = 1.0,
+        generator: torch.Generator | None = None,
+    ) -> Tensor:
+        """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens)."""
+        b = memory.shape[0]
+        mem_kv = [layer.memory_kv(memory) for layer in self.layers]
+        caches: list[tuple[Tensor, Tensor] | None] = [None] * len(self.layers)
+        tok = torch.full((b,), bos_id, dtype=torch.long, device=memory.device)
+        out = []
+        for s in range(n_tokens):
+            x = (self.tok_emb(tok) + self.pos[s])[:, None]
+            for i, layer in enumerate(self.layers):
+                x, caches[i] = layer(x, mem_kv[i], caches[i])
+            logits = self.head(self.norm(x[:, 0])).masked_fill(~allowed[s], float("-inf"))
+            if sample:
+                probs = torch.softmax(logits / temperature, dim=-1)
+                tok = torch.multinomial(probs, 1, generator=generator)[:, 0]
+            else:
+                tok = logits.argmax(dim=-1)
+            out.append(tok)
+        return torch.stack(out, dim=1)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The whole network
+# ---------------------------------------------------------------------------------------------------------------
+
+
+class ParkformerModel(nn.Module):
+    """Perception + goal + motion + fusion encoder + control decoder (see the module docstring for shapes)."""
+
+    def __init__(self, config: ParkformerConfig) -> None:
+        super().__init__()
+        self.config = config
+        spec = config.bev_spec
+        self.bev_shape = spec.shape
+        self.n_tokens = config.token_grid**2
+        dim = config.d_model + config.d_motion
+
+        if config.perception == "cameras":
+            if config.backbone == "compact":
+                self.backbone: nn.Module = CompactBackbone(config.backbone_channels)
+            else:
+                self.backbone = EfficientNetBackbone(config.backbone, config.backbone_weights_path)
+            self.lss = LiftSplat(
+                in_channels=self.backbone.out_channels,
+                out_channels=config.lift_channels,
+                rig=select_rig(config.camera_names),
+                image_size=config.image_size,
+                bev=spec,
+                depth_bins=config.depth_bins,
+                depth_range=(config.depth_min, config.depth_max),
+                z_range=(config.lift_z_min, config.lift_z_max),
+            )
+            bev_in = config.lift_channels
+            if config.bev_seg_loss_weight > 0:
+                self.seg_head = nn.Sequential(
+                    ConvBNReLU(bev_in, bev_in), nn.Conv2d(bev_in, NUM_BEV_CLASSES, kernel_size=1)
+                )
+                self.register_buffer(
+                    "seg_pos_weight",
+                    torch.tensor(config.bev_seg_pos_weight, dtype=torch.float32).view(1, -1, 1, 1),
+                    persistent=False,
+                )
+        else:
+            bev_in = NUM_BEV_CLASSES
+        if config.goal_fusion == "concat":
+            bev_in += 1
+            xs, ys = spec.cell_centres()
+            self.register_buffer("cell_x", torch.tensor(xs, dtype=torch.float32), persistent=False)
+            self.register_buffer("cell_y", torch.tensor(ys, dtype=torch.float32), persistent=False)
+
+        self.bev_encoder = BevEncoder(bev_in, config.bev_channels, config.d_model, config.token_grid)
+        self.register_buffer(
+            "bev_pe", sincos_2d(config.token_grid, config.token_grid, config.d_model), persistent=False
+        )
+        if config.goal_fusion == "cross_attention":
+            self.goal_attn = GoalBevAttention(
+                config.d_model, config.n_heads, config.dim_feedforward, config.dropout, config.goal_scale_m
+            )
+        self.motion = EgoPedestrianEncoder(config, self.n_tokens)
+        self.fuse_pos = nn.Parameter(torch.randn(self.n_tokens, dim) * 0.02)
+        layer = nn.TransformerEncoderLayer(
+            dim, config.n_heads, config.dim_feedforward, config.dropout, batch_first=True, norm_first=True
+        )
+        self.encoder = nn.TransformerEncoder(
+            layer, config.n_encoder_layers, norm=nn.LayerNorm(dim), enable_nested_tensor=False
+        )
+        self.tokenizer = ControlTokenizer(config.action_bins, config.n_future_steps)
+        self.decoder = ControlDecoder(
+            self.tokenizer.vocab_size,
+            self.tokenizer.seq_len,
+            dim,
+            config.n_heads,
+            config.dim_feedforward,
+            config.n_decoder_layers,
+            config.dropout,
+        )
+
+    # --- perception --------------------------------------------------------------------------------------
+    def camera_bev(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor]:
+        """Cameras -> BEV features (B, C_lift, rows, cols), depth logits (B, N_cam, D, h, w)."""
+        images = torch.stack([batch[k] for k in self.config.camera_keys], dim=1)  # (B, N, 3, H, W)
+        b, n = images.shape[:2]
+        feats = self.backbone(images.flatten(0, 1))
+        feats = feats.view(b, n, *feats.shape[1:])
+        return self.lss(feats)
+
+    def resample_bev(self, raster: Tensor) -> Tensor:
+        """GT raster (B, 5, r, c) over the same extent -> (B, 5, rows, cols) float in {0, 1}.
+
+        Coarser target grids take the max over each block (an object that touches a cell occupies it).
+        """
+        raster = raster.float()
+        if tuple(raster.shape[-2:]) == self.bev_shape:
+            return raster
+        if raster.shape[-2] >= self.bev_shape[0] and raster.shape[-1] >= self.bev_shape[1]:
+            return F.adaptive_max_pool2d(raster, self.bev_shape)
+        return F.interpolate(raster, size=self.bev_shape, mode="nearest")
+
+    def goal_raster(self, goal: Tensor) -> Tensor:
+        """goal (B, 3) -> (B, 1, rows, cols): E2E Parking's target channel, a square of side goal_square_m."""
+        half = self.config.goal_square_m / 2.0
+        res = self.config.bev_resolution
+        dx = (self.cell_x[None, :] - goal[:, :1]).abs()  # (B, rows)
+        dy = (self.cell_y[None, :] - goal[:, 1:2]).abs()  # (B, cols)
+        # The cell holding the goal is always set, so a grid coarser than the square still shows the target.
+        in_x = (dx <= half) | (dx <= res / 2)
+        in_y = (dy <= half) | (dy <= res / 2)
+        return (in_x[:, :, None] & in_y[:, None, :]).float()[:, None]
+
+    # --- encoder -----------------------------------------------------------------------------------------
+    def encode(self, batch: dict[str, Tensor], with_future: bool = False) -> tuple[Tensor, dict[str, Any]]:
+        """Batch -> memory (B, N, D) and intermediate outputs (depth logits, BEV, attention, pedestrians)."""
+        cfg = self.config
+        aux: dict[str, Any] = {}
+        if cfg.perception == "cameras":
+            bev, aux["depth_logits"] = self.camera_bev(batch)
+            aux["bev_features"] = bev
+        else:
+            bev = self.resample_bev(batch[OBS_BEV])
+        goal = batch[OBS_GOAL].float()
+        if cfg.goal_fusion == "concat":
+            bev = torch.cat([bev, self.goal_raster(goal)], dim=1)
+        tokens = self.bev_encoder(bev).flatten(2).transpose(1, 2) + self.bev_pe  # (B, N, d_model)
+        if cfg.goal_fusion == "cross_attention":
+            tokens, aux["goal_attention"] = self.goal_attn(tokens, goal)
+        future = batch.get(OBS_PEDESTRIANS_FUTURE) if with_future else None
+        motion, aux["ped_pred"], aux["ped_present"] = self.motion(
+            batch[OBS_STATE].float(), batch.get(OBS_PEDESTRIANS), future
+        )
+        fused = torch.cat([tokens, motion.expand(tokens.shape[0], self.n_tokens, -1)], dim=-1) + self.fuse_pos
+        return self.encoder(fused), aux
+
+    # --- decoding ----------------------------------------------------------------------------------------
+    def generate(self, memory: Tensor, n_steps: int, generator: torch.Generator | None = None) -> Tensor:
+        """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed."""
+        tok = self.tokenizer
+        ids = self.decoder.generate(
+            memory,
+            tok.bos_id,
+            tok.allowed,
+            3 * n_steps,
+            sample=self.config.decoding == "sample",
+            temperature=self.config.temperature,
+            generator=generator,
+        )
+        return tok.decode(ids)
+
+    # --- losses ------------------------------------------------------------------------------------------
+    def depth_loss(self, depth_logits: Tensor, depth: Tensor) -> Tensor:
+        """CE of depth logits (B, N, D, h, w) against metric depth (B, N, h', w') (0 = no hit, ignored)."""
+        cfg = self.config
+        b, n, d, h, w = depth_logits.shape
+        depth = depth.float()
+        if tuple(depth.shape[-2:]) != (h, w):
+            # Nearest surface over each block: min-pool, with "no hit" (0) treated as infinitely far.
+            far = torch.where(depth > 0, depth, torch.full_like(depth, float("inf")))
+            far = -F.adaptive_max_pool2d(-far, (h, w))
+            depth = torch.where(torch.isfinite(far), far, torch.zeros_like(far))
+        step = (cfg.depth_max - cfg.depth_min) / cfg.depth_bins
+        target = torch.floor((depth - cfg.depth_min) / step).long()
+        valid = (depth >= cfg.depth_min) & (depth < cfg.depth_max)
+        target = torch.where(valid, target, torch.full_like(target, -100))
+        logits = depth_logits.permute(0, 1, 3, 4, 2).reshape(-1, d)
+        if not valid.any():
+            return logits.sum() * 0.0
+        return F.cross_entropy(logits, target.reshape(-1), ignore_index=-100)
+
+    def seg_loss(self, bev_features: Tensor, raster: Tensor) -> Tensor:
+        """Multi-label BCE of the BEV-segmentation head against the GT raster resampled to the grid."""
+        logits = self.seg_head(bev_features)
+        target = self.resample_bev(raster)
+        return F.binary_cross_entropy_with_logits(logits, target, pos_weight=self.seg_pos_weight)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# LeRobot policy
+# ---------------------------------------------------------------------------------------------------------------
+
+
+class ParkformerPolicy(PreTrainedPolicy):
+    """ParkFormer as a LeRobot policy.
+
+    ``forward(batch)`` -> (loss, metrics) for training; ``select_action(batch)`` -> (B, 3) controls in env units
+    ([throttle_brake, steer, reverse]); ``predict_action_chunk(batch)`` -> (B, n_future_steps, 3);
+    ``explain(batch)`` -> goal attention over the BEV and predicted pedestrian trajectories.
+    """
+
+    config_class = ParkformerConfig
+    name = "parkformer"
+
+    def __init__(
+        self,
+        config: ParkformerConfig,
+        dataset_stats: dict[str, dict[str, Tensor]] | None = None,
+        dataset_meta: Any | None = None,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(config)
+        config.validate_features()
+        if dataset_meta is not None and config.action_bins_from_dataset:
+            self._read_dataset_bins(dataset_meta)
+        self.config = config
+        self.model = ParkformerModel(config)
+        self.reset()
+
+    def _read_dataset_bins(self, dataset_meta: Any) -> None:
+        root = getattr(dataset_meta, "root", None)
+        bins = ActionBins.from_dataset_root(root) if root is not None else None
+        if bins is None:
+            logger.warning("No meta/action_bins.json in the dataset; ParkFormer keeps the bins of its config.")
+            return
+        if bins == self.config.action_bins:
+            return
+        if self.config.pretrained_path:
+            # The checkpoint's vocabulary is baked into its weights; keep it.
+            logger.warning("The dataset's action bins differ from the checkpoint's; keeping the checkpoint's.")
+            return
+        logger.info("ParkFormer tokenizer built from %s/meta/action_bins.json (sizes %s)", root, bins.sizes)
+        self.config.set_action_bins(bins)
+
+    def get_optim_params(self) -> Any:
+        return self.parameters()
+
+    def reset(self) -> None:
+        """Clear the queue of predicted actions (call at the start of each episode)."""
+        self._action_queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
+
+    # --- input validation --------------------------------------------------------------------------------
+    def _check_batch(self, batch: dict[str, Tensor]) -> None:
+        """Raise ValueError naming the first missing or misshapen feature."""
+        cfg = self.config
+        for key in cfg.required_input_keys():
+            if key not in batch:
+                raise ValueError(
+                    f"ParkFormer input feature '{key}' is missing from the batch (keys: {sorted(batch)})"
+                )
+        b = batch[OBS_GOAL].shape[0] if batch[OBS_GOAL].ndim else 0
+
+        def expect(key: str, shape: tuple[int, ...]) -> None:
+            got = tuple(batch[key].shape)
+            if got != (b, *shape):
+                raise ValueError(f"ParkFormer input feature '{key}' must have shape (B, {shape}), got {got}")
+
+        expect(OBS_GOAL, (GOAL_DIM,))
+        state_dim = max(cfg.ego_state_indices) + 1
+        if batch[OBS_STATE].ndim != 2 or batch[OBS_STATE].shape[0] != b or batch[OBS_STATE].shape[1] < state_dim:
+            raise ValueError(
+                f"ParkFormer input feature '{OBS_STATE}' must have shape (B, >= {state_dim}), "
+                f"got {tuple(batch[OBS_STATE].shape)}"
+            )
+        if cfg.perception == "cameras":
+            h, w = cfg.image_size
+            for key in cfg.camera_keys:
+                expect(key, (3, h, w))
+        else:
+            got = tuple(batch[OBS_BEV].shape)
+            if len(got) != 4 or got[:2] != (b, NUM_BEV_CLASSES):
+                raise ValueError(f"ParkFormer input feature '{OBS_BEV}' must be (B, {NUM_BEV_CLASSES}, r, c), got {got}")
+        if cfg.use_pedestrians:
+            got = tuple(batch[OBS_PEDESTRIANS].shape)
+            if len(got) != 4 or got[0] != b or got[3] != PED_FEATURES:
+                raise ValueError(
+                    f"ParkFormer input feature '{OBS_PEDESTRIANS}' must be (B, K, H, {PED_FEATURES}), got {got}"
+                )
+
+    # --- inference ---------------------------------------------------------------------------------------
+    @torch.no_grad()
+    def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
+        """All predicted steps: (B, n_future_steps, 3) in env units."""
+        self.eval()
+        self._check_batch(batch)
+        memory, _ = self.model.encode(batch)
+        return self.model.generate(memory, self.config.n_future_steps, kwargs.get("generator"))
+
+    @torch.no_grad()
+    def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
+        """The next control (B, 3). Predicts every ``n_action_steps`` calls; only the needed steps are decoded."""
+        self.eval()
+        if not self._action_queue:
+            self._check_batch(batch)
+            memory, _ = self.model.encode(batch)
+            actions = self.model.generate(memory, self.config.n_action_steps, kwargs.get("generator"))
+            self._action_queue.extend(actions.transpose(0, 1))
+        return self._action_queue.popleft()
+
+    @torch.no_grad()
+    def explain(self, batch: dict[str, Tensor]) -> dict[str, Tensor | None]:
+        """What the paper visualizes, for one batch.
+
+        Returns:
+            goal_attention: (B, heads, G, G) attention of the goal query over the BEV token grid (row = ego x
+                forward, col = ego y left; None with goal_fusion="concat").
+            goal_attention_mean: (B, G, G) mean over heads (or None).
+            pedestrian_prediction: (B, K, F, 2) predicted positions, metres, ego frame (None without pedestrians).
+            pedestrian_present: (B, K) bool, pedestrians present now (None without pedestrians).
+            actions: (B, n_future_steps, 3) the decoded controls.
+            bev_extent: (4,) [x_min, x_max, y_min, y_max] metres covered by the grid.
+        """
+        self.eval()
+        self._check_batch(batch)
+        memory, aux = self.model.encode(batch)
+        g = self.config.token_grid
+        att = aux.get("goal_attention")
+        att = att.reshape(att.shape[0], att.shape[1], g, g) if att is not None else None
+        cfg = self.config
+        return {
+            "goal_attention": att,
+            "goal_attention_mean": att.mean(1) if att is not None else None,
+            "pedestrian_prediction": aux["ped_pred"],
+            "pedestrian_present": aux["ped_present"],
+            "actions": self.model.generate(memory, cfg.n_future_steps),
+            "bev_extent": torch.tensor([cfg.bev_x_min, cfg.bev_x_max, cfg.bev_y_min, cfg.bev_y_max]),
+        }
+
+    # --- training ----------------------------------------------------------------------------------------
+    def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict[str, float]]:
+        """Training loss: control CE + weighted pedestrian / depth / BEV-segmentation losses."""
+        cfg = self.config
+        self._check_batch(batch)
+        actions = batch[ACTION]
+        if actions.ndim != 3 or actions.shape[1:] != (cfg.n_future_steps, 3):
+            raise ValueError(
+                f"'{ACTION}' must be (B, {cfg.n_future_steps}, 3) (action_delta_indices), got {tuple(actions.shape)}"
+            )
+        memory, aux = self.model.encode(batch, with_future=True)
+        tok = self.model.tokenizer
+        tokens = tok.encode(actions, batch.get(f"{ACTION}_is_pad"))
+        logits = self.model.decoder(tokens[:, :-1], memory)
+        target = tokens[:, 1:]
+        ctrl = F.cross_entropy(logits.reshape(-1, tok.vocab_size), target.reshape(-1), ignore_index=tok.pad_id)
+        loss = ctrl
+        info: dict[str, float] = {"ctrl_loss": ctrl.item()}
+        with torch.no_grad():
+            pred = logits.masked_fill(~tok.allowed, float("-inf")).argmax(-1)
+            keep = target != tok.pad_id
+            info["token_acc"] = ((pred == target) & keep).sum().item() / max(int(keep.sum()), 1)
+        if cfg.use_pedestrians and cfg.ped_loss_weight > 0 and OBS_PEDESTRIANS_FUTURE in batch:
+            ped = trajectory_loss(aux["ped_pred"], batch[OBS_PEDESTRIANS_FUTURE].float(), aux["ped_present"])
+            loss = loss + cfg.ped_loss_weight * ped
+            info["ped_loss"] = ped.item()
+        if "depth_logits" in aux and cfg.depth_loss_weight > 0 and OBS_DEPTH in batch:
+            depth = self.model.depth_loss(aux["depth_logits"], batch[OBS_DEPTH])
+            loss = loss + cfg.depth_loss_weight * depth
+            info["depth_loss"] = depth.item()
+        if "bev_features" in aux and cfg.bev_seg_loss_weight > 0 and OBS_BEV in batch:
+            seg = self.model.seg_loss(aux["bev_features"], batch[OBS_BEV])
+            loss = loss + cfg.bev_seg_loss_weight * seg
+            info["seg_loss"] = seg.item()
+        return loss, info
+
+
+__all__ = ["ParkformerPolicy", "ParkformerModel", "IMAGE_STRIDE"]
