@@ -58,6 +58,8 @@ PED_SKIN = (225, 175, 140)
 EGO_COLOUR = (240, 40, 220)
 """Ego car in the top view (magenta: no parked car has it)."""
 
+_DEFAULT_EGO = VehicleParams()
+
 _SHIFT = 4
 """Fractional bits of the fixed-point vertices given to OpenCV's fillers (1/16 px)."""
 _ONE = float(1 << _SHIFT)
@@ -153,18 +155,23 @@ def ground_depth_map(cam: CameraSpec, width: int, height: int) -> np.ndarray:
     return np.minimum(d, MAX_DEPTH).astype(np.float32)
 
 
-def ground_homography(
-    k: np.ndarray, rot_cw: np.ndarray, pos_cw: np.ndarray, row_offset: int = 0
-) -> np.ndarray:
-    """3x3 homography from image pixel indices (col, row - ``row_offset``) to world ground points (X, Y).
+def pixel_ground_points(cam: CameraSpec, width: int, height: int, max_dist: float = 5000.0) -> np.ndarray:
+    """Ego-frame ground point (H, W, 2) seen through each pixel centre (the flat ground z = 0).
 
-    Valid only for pixels whose ray points down (it also maps rays that point up, to points behind the camera).
+    Constant per camera because the camera is rigid on the ego and the ground is flat. Pixels at or above the
+    horizon (and rays that meet the ground farther than ``max_dist``) get a point ``max_dist`` away along the ray's
+    horizontal direction, which lands outside any ground texture.
     """
-    a = np.array([[1.0, 0.0, 0.5], [0.0, 1.0, 0.5 + row_offset], [0.0, 0.0, 1.0]])  # index -> centre coordinate
-    h = pos_cw[2]
-    # A ray w from the camera meets z = 0 at pos - h w / w_z, i.e. [pos_x w_z - h w_x, pos_y w_z - h w_y, w_z].
-    g = np.array([[-h, 0.0, pos_cw[0]], [0.0, -h, pos_cw[1]], [0.0, 0.0, 1.0]])
-    return g @ rot_cw @ np.linalg.inv(k) @ a
+    k_inv = np.linalg.inv(cam.intrinsics(width, height))
+    u, v = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+    rays = np.stack([u, v, np.ones_like(u)], axis=-1) @ (cam.rotation_cam_to_ego() @ k_inv).T  # camera z = 1
+    pos = np.asarray(cam.position, dtype=np.float64)
+    with np.errstate(divide="ignore"):
+        t = np.where(rays[..., 2] < 0.0, -pos[2] / rays[..., 2], np.inf)
+    horiz = rays[..., :2]
+    reach = np.minimum(t * np.linalg.norm(horiz, axis=-1), max_dist)
+    unit = horiz / np.maximum(np.linalg.norm(horiz, axis=-1, keepdims=True), 1e-12)
+    return pos[:2] + unit * reach[..., None]
 
 
 @dataclass(frozen=True)
@@ -328,17 +335,14 @@ class _Camera:
 
     spec: CameraSpec
     k: np.ndarray
-    rot_ce: np.ndarray
-    pos_ce: np.ndarray
     horizon_row: int
     """First image row that sees the ground; rows above it are sky."""
-    ground_map: np.ndarray
-    """R_ce K^-1 A: ground-row pixel indices to ego-frame ray directions (the yaw-independent part)."""
+    ground_ego: np.ndarray
+    """float32 (H - horizon_row, W, 2) ego-frame ground point of each ground pixel."""
     ground_depth: np.ndarray
+    """float32 (H, W) z-depth of the ground (``MAX_DEPTH`` in the sky)."""
     sky: np.ndarray
     """uint8 (horizon_row, W, 3) sky band."""
-    tan_x: float
-    tan_y: float
     xn: np.ndarray
     """(W,) normalised image x ((u - cx) / fx) of the pixel centres."""
     yn: np.ndarray
@@ -349,7 +353,8 @@ class SceneRenderer:
     """Renders one static ``Scene`` (plus the ego pose and pedestrians of each frame) for the rig and the BEV.
 
     Everything that depends only on the scene and the rig is built once here: the ground texture, the prism
-    vertices, faces, normals and shaded colours of all boxes, each camera's horizon row, sky band and ground depth.
+    vertices, faces, normals and shaded colours of all boxes, each camera's horizon row, sky band, ground points and
+    ground depth. A renderer is tied to its scene: make a new one when the scene changes.
     """
 
     def __init__(
@@ -358,7 +363,7 @@ class SceneRenderer:
         image_size: tuple[int, int] = (128, 128),
         rig: tuple[CameraSpec, ...] = DEFAULT_RIG,
         bev: BevSpec | None = None,
-        ego_params: VehicleParams = VehicleParams(),
+        ego_params: VehicleParams = _DEFAULT_EGO,
         *,
         max_range: float = DEFAULT_MAX_RANGE,
         ground_resolution: float = GROUND_RESOLUTION,
@@ -383,13 +388,19 @@ class SceneRenderer:
         self._ground, self._ground_frame = paint_ground(scene, ground_resolution)
         self._ground_from_world = self._ground_frame.world_to_pixel()
         self._cams = [self._make_camera(c) for c in self.rig]
-        # All cameras' rotations side by side, so one matrix product moves every vertex into every camera.
-        self._rot_ce = np.stack([c.rot_ce for c in self._cams])
-        self._pos_ce = np.stack([c.pos_ce for c in self._cams])
+        ext = np.stack([c.extrinsics() for c in self.rig])
+        self._rot_ce = ext[:, :3, :3]
+        self._pos_ce = ext[:, :3, 3]
+        k = np.stack([c.k for c in self._cams])
+        self._focal = k[:, [0, 1], [0, 1]]  # (C, 2) fx, fy
+        self._centre = k[:, [0, 1], [2, 2]] - 0.5  # (C, 2) principal point in OpenCV's pixel-centre-at-integer
+        # Frustum half-widths (x / z, y / z) with one pixel of slack: OpenCV's filler covers pixels whose centre is up
+        # to about half a pixel outside a polygon.
+        self._tan = np.stack([(self.width / 2.0 + 1.0) / k[:, 0, 0], (self.height / 2.0 + 1.0) / k[:, 1, 1]], axis=1)
         self._build_boxes()
-        (self._ped_verts, self._ped_faces, self._ped_normals, self._ped_colours, self._ped_part) = (
-            _pedestrian_template()
-        )
+        self._build_pedestrian_template()
+        self._ped_capacity = -1
+        self._ensure_capacity(8)
         self._build_bev()
         self._top_cache: dict[int, np.ndarray] = {}
 
@@ -399,38 +410,29 @@ class SceneRenderer:
         if spec.position[2] <= 0:
             raise ValueError(f"Camera {spec.name!r} must be above the ground, got z = {spec.position[2]}.")
         k = spec.intrinsics(w, h)
-        ext = spec.extrinsics()
-        ray_z = ground_ray_z(spec, w, h)
-        ground = ray_z < -1e-9
-        # CameraSpec has no roll, so whether a pixel sees the ground depends on its row only; the ground rows are the
-        # bottom ones (the camera's down axis has a negative ego z for any pitch within +-90 degrees).
+        ground = ground_ray_z(spec, w, h) < 0.0
+        # CameraSpec has no roll, so whether a pixel sees the ground depends on its row only, and the ground rows are
+        # the bottom ones (the camera's down axis points down for any pitch within +-90 degrees).
         rows = ground.any(axis=1)
-        if not np.array_equal(rows, ground.all(axis=1)) or (rows.any() and not rows[int(np.argmax(rows)) :].all()):
-            raise ValueError(f"Camera {spec.name!r}: the horizon is not a row boundary; only roll-free rigs work.")
         horizon_row = int(np.argmax(rows)) if rows.any() else h
-        a = np.array([[1.0, 0.0, 0.5], [0.0, 1.0, 0.5 + horizon_row], [0.0, 0.0, 1.0]])
-        ground_map = ext[:3, :3] @ np.linalg.inv(k) @ a
+        if not (np.array_equal(rows, ground.all(axis=1)) and rows[horizon_row:].all()):
+            raise ValueError(f"Camera {spec.name!r}: the horizon is not a row boundary; only roll-free rigs work.")
         # Sky: from the horizon colour at the horizon to the zenith colour straight up, by ray elevation.
-        k_inv = np.linalg.inv(k)
+        rot = spec.rotation_cam_to_ego()
         v = np.arange(horizon_row) + 0.5
-        dirs = ext[:3, :3] @ k_inv @ np.stack([np.full_like(v, w / 2.0), v, np.ones_like(v)])
+        dirs = rot @ np.linalg.inv(k) @ np.stack([np.full_like(v, w / 2.0), v, np.ones_like(v)])
         elev = np.clip(dirs[2] / np.linalg.norm(dirs, axis=0), 0.0, 1.0) ** 0.6
         band = (1.0 - elev)[:, None] * np.array(SKY_HORIZON) + elev[:, None] * np.array(SKY_ZENITH)
         sky = np.repeat(np.rint(band).astype(np.uint8)[:, None, :], w, axis=1)
         return _Camera(
             spec=spec,
             k=k,
-            rot_ce=ext[:3, :3].copy(),
-            pos_ce=ext[:3, 3].copy(),
             horizon_row=horizon_row,
-            ground_map=ground_map,
+            ground_ego=np.ascontiguousarray(pixel_ground_points(spec, w, h)[horizon_row:], dtype=np.float32),
             ground_depth=ground_depth_map(spec, w, h),
             sky=np.ascontiguousarray(sky),
-            # One pixel of slack: OpenCV's filler covers pixels whose centre is up to about half a pixel outside.
-            tan_x=(w / 2.0 + 1.0) / k[0, 0],
-            tan_y=(h / 2.0 + 1.0) / k[1, 1],
-            xn=((np.arange(w) + 0.5 - k[0, 2]) / k[0, 0]),
-            yn=((np.arange(h) + 0.5 - k[1, 2]) / k[1, 1]),
+            xn=(np.arange(w) + 0.5 - k[0, 2]) / k[0, 0],
+            yn=(np.arange(h) + 0.5 - k[1, 2]) / k[1, 1],
         )
 
     def _build_boxes(self) -> None:
@@ -467,6 +469,66 @@ class SceneRenderer:
         self._box_sin = np.sin(yaw)
         self._box_half = half
 
+    def _build_pedestrian_template(self) -> None:
+        verts, faces, normals, colours, part = _pedestrian_template()
+        self._ped_verts = verts
+        self._ped_faces = faces
+        self._ped_normals = normals
+        self._ped_colours = colours
+        self._ped_part = part
+        self._ped_offsets = np.einsum("fj,fj->f", normals, verts[faces[:, 0]])
+
+    def _ensure_capacity(self, m: int) -> None:
+        """Size the frame buffers (boxes followed by ``m`` pedestrian slots) so a frame never concatenates arrays."""
+        if m <= self._ped_capacity:
+            return
+        cap = max(m, 2 * self._ped_capacity, 8)
+        nv, nf = len(self._ped_verts), len(self._ped_faces)
+        nbv, nbo = len(self._box_verts), len(self._box_centre)
+        slots = np.arange(cap)
+        self._verts = np.concatenate([self._box_verts, np.zeros((cap * nv, 3))])
+        self._faces = np.concatenate(
+            [self._box_faces, (self._ped_faces[None] + (nbv + nv * slots)[:, None, None]).reshape(-1, 4)]
+        )
+        # Objects: box pieces first, then the body (2 i) and head (2 i + 1) of pedestrian slot i.
+        self._face_obj = np.concatenate(
+            [self._box_face_obj, (nbo + 2 * slots[:, None] + self._ped_part[None]).reshape(-1)]
+        )
+        self._normals = np.concatenate([self._box_normals, np.tile(self._ped_normals, (cap, 1))])
+        self._offsets = np.concatenate([self._box_offsets, np.zeros(cap * nf)])
+        self._colours = np.concatenate([self._box_colours, np.tile(self._ped_colours, (cap, 1))])
+        self._ped_capacity = cap
+
+    def _frame_geometry(self, peds: np.ndarray) -> tuple[int, int]:
+        """Write the pedestrians into the frame buffers; returns the numbers of live vertices and faces."""
+        m = len(peds)
+        nbv, nbf = len(self._box_verts), len(self._box_faces)
+        if m == 0:
+            return nbv, nbf
+        self._ensure_capacity(m)
+        nv, nf = len(self._ped_verts), len(self._ped_faces)
+        block = self._verts[nbv : nbv + m * nv].reshape(m, nv, 3)
+        np.add(self._ped_verts[None], 0.0, out=block)
+        block[..., :2] += peds[:, None, :]
+        # n . (v + p) = n . v + n_xy . p_xy for the translated prisms.
+        off = self._offsets[nbf : nbf + m * nf].reshape(m, nf)
+        np.add(self._ped_offsets[None], peds @ self._ped_normals[:, :2].T, out=off)
+        return nbv + m * nv, nbf + m * nf
+
+    def _object_distances(self, cam_xy: np.ndarray, peds: np.ndarray) -> np.ndarray:
+        """2D distance (C, objects) from each camera to the footprint of each box piece and pedestrian part."""
+        dx = cam_xy[:, 0:1] - self._box_centre[:, 0]
+        dy = cam_xy[:, 1:2] - self._box_centre[:, 1]
+        ex = np.abs(dx * self._box_cos + dy * self._box_sin) - self._box_half[:, 0]
+        ey = np.abs(dy * self._box_cos - dx * self._box_sin) - self._box_half[:, 1]
+        dist = np.hypot(np.maximum(ex, 0.0), np.maximum(ey, 0.0))
+        if len(peds) == 0:
+            return dist
+        body = np.maximum(np.hypot(cam_xy[:, 0:1] - peds[:, 0], cam_xy[:, 1:2] - peds[:, 1]) - PEDESTRIAN_RADIUS, 0.0)
+        # The head sits on the body: draw it just after the body so that it covers the body's top seen from above.
+        ped = np.stack([body, body - 1e-3], axis=-1).reshape(len(cam_xy), -1)
+        return np.concatenate([dist, ped], axis=1)
+
     def _build_bev(self) -> None:
         spec = self.bev_spec
         self._bev_shape = spec.shape
@@ -479,7 +541,7 @@ class SceneRenderer:
         t = self.scene.target
         self._bev_target = footprint(t.x, t.y, t.yaw, t.length, t.width)
         self._bev_target_radius = math.hypot(t.length, t.width) / 2.0
-        # Grid half-diagonal plus cell slack: boxes whose bounding circle misses this circle are skipped.
+        # Grid half-diagonal plus a cell: shapes whose bounding circle stays beyond it cannot touch the grid.
         self._bev_reach = math.hypot(max(abs(spec.x_min), abs(spec.x_max)), max(abs(spec.y_min), abs(spec.y_max)))
         self._bev_reach += spec.resolution
         ego = np.zeros(self._bev_shape, dtype=np.uint8)
@@ -495,55 +557,6 @@ class SceneRenderer:
         return np.rint(np.stack([col, row], axis=-1) * _ONE).astype(np.int32)
 
     # ------------------------------------------------------------------------------------------------ cameras
-    def _frame_faces(self, pedestrians_xy: np.ndarray):
-        """The frame's vertices and faces: the scene's boxes plus the pedestrians' prisms."""
-        m = len(pedestrians_xy)
-        if m == 0:
-            return (
-                self._box_verts,
-                self._box_faces,
-                self._box_face_obj,
-                self._box_normals,
-                self._box_offsets,
-                self._box_colours,
-            )
-        n_obj = len(self._box_centre)
-        pv = self._ped_verts[None, :, :] + np.c_[pedestrians_xy, np.zeros(m)][:, None, :]
-        nv = len(self._ped_verts)
-        pf = self._ped_faces[None, :, :] + (len(self._box_verts) + nv * np.arange(m))[:, None, None]
-        # Objects: body of pedestrian i is n_obj + 2 i, its head n_obj + 2 i + 1.
-        pobj = n_obj + 2 * np.arange(m)[:, None] + self._ped_part[None, :]
-        pn = np.broadcast_to(self._ped_normals, (m, *self._ped_normals.shape)).reshape(-1, 3)
-        pv = pv.reshape(-1, 3)
-        pf = pf.reshape(-1, 4)
-        verts = np.concatenate([self._box_verts, pv])
-        faces = np.concatenate([self._box_faces, pf])
-        poff = np.einsum("fj,fj->f", pn, verts[pf[:, 0]])
-        return (
-            verts,
-            faces,
-            np.concatenate([self._box_face_obj, pobj.reshape(-1)]),
-            np.concatenate([self._box_normals, pn]),
-            np.concatenate([self._box_offsets, poff]),
-            np.concatenate([self._box_colours, np.tile(self._ped_colours, (m, 1))]),
-        )
-
-    def _object_distances(self, cam_xy: np.ndarray, pedestrians_xy: np.ndarray) -> np.ndarray:
-        """2D distance (C, objects) from each camera to the footprint of each box piece and pedestrian part."""
-        d = cam_xy[:, None, :] - self._box_centre[None, :, :]
-        lx = d[..., 0] * self._box_cos + d[..., 1] * self._box_sin
-        ly = -d[..., 0] * self._box_sin + d[..., 1] * self._box_cos
-        ex = np.maximum(np.abs(lx) - self._box_half[:, 0], 0.0)
-        ey = np.maximum(np.abs(ly) - self._box_half[:, 1], 0.0)
-        dist = np.hypot(ex, ey)
-        if len(pedestrians_xy) == 0:
-            return dist
-        r = np.linalg.norm(cam_xy[:, None, :] - pedestrians_xy[None, :, :], axis=-1)
-        body = np.maximum(r - PEDESTRIAN_RADIUS, 0.0)
-        # The head sits on the body: draw it just after the body so that it covers the body's top seen from above.
-        ped = np.stack([body, body - 1e-3], axis=-1).reshape(len(cam_xy), -1)
-        return np.concatenate([dist, ped], axis=1)
-
     def render_cameras(
         self,
         ego_pose: tuple[float, float, float],
@@ -558,24 +571,48 @@ class SceneRenderer:
             depth: also return z-depth images.
 
         Returns:
-            pixels: name -> uint8 (H, W, 3) RGB.
+            pixels: name -> uint8 (H, W, 3) RGB, a new array per call.
             depth: name -> float32 (H, W) z-depth along the optical axis in metres, ``MAX_DEPTH`` (1000) for the sky
-                and capped there; None unless ``depth``.
+                and capped there; None unless ``depth``. It is the depth of the very surface drawn in ``pixels``.
         """
         peds = np.asarray(pedestrians_xy, dtype=np.float64).reshape(-1, 2)
         x, y, yaw = float(ego_pose[0]), float(ego_pose[1]), float(ego_pose[2])
-        rz = yaw_matrix(yaw)
+        c, s = math.cos(yaw), math.sin(yaw)
+        rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         rot = rz @ self._rot_ce  # (C, 3, 3) camera -> world
-        pos = self._pos_ce @ rz.T + np.array([x, y, 0.0])  # (C, 3)
-        verts, faces, face_obj, normals, offsets, colours = self._frame_faces(peds)
+        pos = self._pos_ce @ rz.T + np.array([x, y, 0.0])  # (C, 3) camera centres in the world
+        nv, nf = self._frame_geometry(peds)
+        verts, faces = self._verts[:nv], self._faces[:nf]
         n_cam = len(self._cams)
         # Every vertex into every camera at once: p_cam = (p - pos) R = p R - pos R.
         rcat = rot.transpose(1, 0, 2).reshape(3, 3 * n_cam)
-        shift = np.einsum("cj,cjk->ck", pos, rot)
-        pc = (verts @ rcat).reshape(-1, n_cam, 3).transpose(1, 0, 2) - shift[:, None, :]
-        facing = (normals @ pos.T).T > offsets[None, :]  # (C, F) back-face culling
-        dist = self._object_distances(pos[:, :2], peds)[:, face_obj]  # (C, F)
-        candidates = facing & (dist < self.max_range)
+        pc = (verts @ rcat).reshape(nv, n_cam, 3).transpose(1, 0, 2) - np.einsum("cj,cjk->ck", pos, rot)[:, None]
+        z = pc[..., 2]
+        # Outcodes (Cohen-Sutherland): bit 0 behind the near plane, bits 1-4 outside a side of the frustum. A convex
+        # face is outside the view when all its vertices share a bit; it needs near clipping when any has bit 0.
+        tx = self._tan[:, 0:1] * z
+        ty = self._tan[:, 1:2] * z
+        code = (
+            (z < NEAR_PLANE).view(np.uint8)
+            | ((pc[..., 0] > tx).view(np.uint8) << 1)
+            | ((pc[..., 0] < -tx).view(np.uint8) << 2)
+            | ((pc[..., 1] > ty).view(np.uint8) << 3)
+            | ((pc[..., 1] < -ty).view(np.uint8) << 4)
+        )
+        fcode = code[:, faces]  # (C, F, 4)
+        inside = np.bitwise_and.reduce(fcode, axis=2) == 0
+        clip = (np.bitwise_or.reduce(fcode, axis=2) & 1).astype(bool)
+        facing = (self._normals[:nf] @ pos.T).T > self._offsets[:nf]  # back-face culling
+        dist = self._object_distances(pos[:, :2], peds)[:, self._face_obj[:nf]]  # (C, F) painter's sort key
+        keep = facing & inside & (dist < self.max_range)
+        # Pixel coordinates of every vertex, in OpenCV's fixed point; vertices behind the near plane are only used
+        # by faces that get clipped and re-projected.
+        zs = np.maximum(z, NEAR_PLANE)[..., None]
+        uv = pc[..., :2] / zs * self._focal[:, None] + self._centre[:, None]
+        fixed = np.rint(uv * _ONE).astype(np.int32)
+        # Ground: every camera's ground pixels have fixed ego-frame ground points; one affine map (the same for all
+        # cameras) takes them to texture coordinates, and remap samples the texture there.
+        tex = (self._ground_from_world @ np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]]))[:2]
         pixels: dict[str, np.ndarray] = {}
         depths: dict[str, np.ndarray] | None = {} if depth else None
         for ci, cam in enumerate(self._cams):
@@ -583,105 +620,73 @@ class SceneRenderer:
             h0 = cam.horizon_row
             img[:h0] = cam.sky
             if h0 < self.height:
-                m = self._ground_from_world @ np.array(
-                    [[-pos[ci, 2], 0.0, pos[ci, 0]], [0.0, -pos[ci, 2], pos[ci, 1]], [0.0, 0.0, 1.0]]
-                ) @ rz @ cam.ground_map
-                cv2.warpPerspective(
+                cv2.remap(
                     self._ground,
-                    m,
-                    (self.width, self.height - h0),
+                    cv2.transform(cam.ground_ego, tex),
+                    None,
+                    cv2.INTER_LINEAR,
                     dst=img[h0:],
-                    flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
                     borderMode=cv2.BORDER_CONSTANT,
                     borderValue=OUTSIDE,
                 )
+            fidx = np.flatnonzero(keep[ci])
+            fidx = fidx[np.argsort(-dist[ci, fidx], kind="stable")]  # far to near
             ids = np.zeros((self.height, self.width), dtype=np.int32) if depth else None
-            drawn = self._draw_faces(img, ids, cam, pc[ci], faces, colours, dist[ci], candidates[ci])
+            self._fill_faces(img, ids, ci, fixed[ci][faces[fidx]], self._colours[fidx], clip[ci, fidx], fidx, pc[ci])
             pixels[cam.spec.name] = img
             if depths is not None:
-                depths[cam.spec.name] = self._depth_image(cam, ids, drawn, pc[ci], faces, normals, rot[ci])
+                depths[cam.spec.name] = self._depth_image(cam, ids, fidx, pc[ci], rot[ci])
         return pixels, depths
 
-    def _draw_faces(
+    def _fill_faces(
         self,
         img: np.ndarray,
         ids: np.ndarray | None,
-        cam: _Camera,
-        pc: np.ndarray,
-        faces: np.ndarray,
+        ci: int,
+        polys: np.ndarray,
         colours: np.ndarray,
-        dist: np.ndarray,
-        candidates: np.ndarray,
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Painter's fill of one camera's faces; returns the drawn face indices (far to near) and their clipped
-        camera-frame z range (D, 2). ``ids`` (if given) receives 1 + the position in that list."""
-        fidx = np.flatnonzero(candidates)
-        q = pc[faces[fidx]]  # (F, 4, 3) camera-frame face vertices
-        qx, qy, qz = q[..., 0], q[..., 1], q[..., 2]
-        tx, ty = cam.tan_x * qz, cam.tan_y * qz
-        # Frustum culling: a convex face is outside when all its vertices are outside the same plane.
-        out = (
-            (qz < NEAR_PLANE).all(1)
-            | (qx > tx).all(1)
-            | (qx < -tx).all(1)
-            | (qy > ty).all(1)
-            | (qy < -ty).all(1)
-        )
-        keep = np.flatnonzero(~out)
-        keep = keep[np.argsort(-dist[fidx[keep]], kind="stable")]
-        fidx, q, qz = fidx[keep], q[keep], qz[keep]
-        k = cam.k
-        fx, fy, cx, cy = k[0, 0], k[1, 1], k[0, 2] - 0.5, k[1, 2] - 0.5  # OpenCV draws with pixel centres at integers
-        zs = np.maximum(qz, NEAR_PLANE)
-        fixed = np.empty((len(q), 4, 2), dtype=np.int32)
-        np.rint((q[..., 0] / zs * fx + cx) * _ONE, out=fixed[..., 0], casting="unsafe")
-        np.rint((q[..., 1] / zs * fy + cy) * _ONE, out=fixed[..., 1], casting="unsafe")
-        clip = (qz < NEAR_PLANE).any(1).tolist()
-        cols = colours[fidx].tolist()
-        zrange = np.stack([zs.min(1), qz.max(1)], axis=1)
+        clip: np.ndarray,
+        fidx: np.ndarray,
+        pc: np.ndarray,
+    ) -> None:
+        """Fill faces in the given order (painter's). ``polys`` (F, 4, 2) fixed-point pixels, ``colours`` (F, 3),
+        ``clip`` (F,) faces crossing the near plane, ``fidx`` (F,) their face indices, ``pc`` (V, 3) camera-frame
+        vertices of camera ``ci``. ``ids`` (if given) receives 1 + the position in the list."""
         fill = cv2.fillConvexPoly
         line8 = cv2.LINE_8
-        for i, (poly, col, needs_clip) in enumerate(zip(fixed, cols, clip, strict=True)):
+        fx, fy = self._focal[ci]
+        cx, cy = self._centre[ci]
+        for i, (poly, col, needs_clip) in enumerate(zip(polys, colours.tolist(), clip.tolist(), strict=True)):
             if needs_clip:
-                cq = clip_polygon_near(q[i])
+                cq = clip_polygon_near(pc[self._faces[fidx[i]]])
                 if len(cq) < 3:
                     continue
-                poly = np.rint(
-                    np.stack([cq[:, 0] / cq[:, 2] * fx + cx, cq[:, 1] / cq[:, 2] * fy + cy], axis=1) * _ONE
-                ).astype(np.int32)
+                uv = np.stack([cq[:, 0] / cq[:, 2] * fx + cx, cq[:, 1] / cq[:, 2] * fy + cy], axis=1)
+                poly = np.rint(uv * _ONE).astype(np.int32)
             fill(img, poly, col, line8, _SHIFT)
             if ids is not None:
                 fill(ids, poly, i + 1, line8, _SHIFT)
-        return fidx, zrange
 
     def _depth_image(
-        self,
-        cam: _Camera,
-        ids: np.ndarray,
-        drawn: tuple[np.ndarray, np.ndarray],
-        pc: np.ndarray,
-        faces: np.ndarray,
-        normals: np.ndarray,
-        rot: np.ndarray,
+        self, cam: _Camera, ids: np.ndarray, fidx: np.ndarray, pc: np.ndarray, rot: np.ndarray
     ) -> np.ndarray:
-        """z-depth (H, W) float32 of what ``_draw_faces`` drew: the ground's, or the plane of the face in ``ids``."""
-        fidx, zrange = drawn
+        """z-depth (H, W) float32 of what ``_fill_faces`` drew: the ground's, or that of the face plane in ``ids``."""
         out = cam.ground_depth.copy()
-        hit = ids > 0
-        if not hit.any():
+        rows, cols = np.nonzero(ids)
+        if len(rows) == 0:
             return out
+        fv = pc[self._faces[fidx]]  # (F, 4, 3)
         # Face plane in the camera frame: n . p = d. On the ray p = z (xn, yn, 1): 1/z = (n_x xn + n_y yn + n_z) / d.
-        n_c = normals[fidx] @ rot  # R^T n for each face
-        d = np.einsum("fj,fj->f", n_c, pc[faces[fidx, 0]])
-        coef = n_c / d[:, None]
-        rows, cols_ = np.nonzero(hit)
-        k = ids[rows, cols_] - 1
-        inv = coef[k, 0] * cam.xn[cols_] + coef[k, 1] * cam.yn[rows] + coef[k, 2]
+        n_c = self._normals[fidx] @ rot  # R^T n for each face
+        coef = n_c / np.einsum("fj,fj->f", n_c, fv[:, 0])[:, None]
+        zmin = np.maximum(fv[..., 2].min(axis=1), NEAR_PLANE)
+        zmax = np.maximum(fv[..., 2].max(axis=1), NEAR_PLANE)
+        k = ids[rows, cols] - 1
+        inv = coef[k, 0] * cam.xn[cols] + coef[k, 1] * cam.yn[rows] + coef[k, 2]
         with np.errstate(divide="ignore"):
-            z = 1.0 / inv
-        # Pixels on a face's rim may lie just off the face (the filler is inclusive): keep them on the face's z range.
-        z = np.clip(np.where(inv > 0, z, zrange[k, 1]), zrange[k, 0], zrange[k, 1])
-        out[rows, cols_] = np.minimum(z, MAX_DEPTH)
+            zf = np.where(inv > 0.0, 1.0 / inv, zmax[k])
+        # Rim pixels may lie just off their face (the filler is inclusive): keep them within the face's z range.
+        out[rows, cols] = np.minimum(np.clip(zf, zmin[k], zmax[k]), MAX_DEPTH)
         return out
 
     # ------------------------------------------------------------------------------------------------ BEV

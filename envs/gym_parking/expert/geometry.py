@@ -205,19 +205,58 @@ class ClearanceMap:
         return int((x - self.origin[0]) / self.resolution), int((y - self.origin[1]) / self.resolution)
 
     def clearance(self, pts: np.ndarray) -> np.ndarray:
-        """Clearance (m) at world points ``pts`` (..., 2); 0 outside the grid."""
-        c = ((pts[..., 0] - self.origin[0]) / self.resolution).astype(np.int64)
-        r = ((pts[..., 1] - self.origin[1]) / self.resolution).astype(np.int64)
-        inside = (c >= 0) & (c < self.cols) & (r >= 0) & (r < self.rows)
-        out = np.zeros(pts.shape[:-1], dtype=np.float32)
-        out[inside] = self.dist[r[inside], c[inside]]
-        return out
+        """Clearance (m) at world points ``pts`` (..., 2). The grid's border lies outside the map (clearance 0),
+        so clipping indices onto it is exact for points beyond the grid."""
+        c = np.clip(((pts[..., 0] - self.origin[0]) * (1.0 / self.resolution)).astype(np.int32), 0, self.cols - 1)
+        r = np.clip(((pts[..., 1] - self.origin[1]) * (1.0 / self.resolution)).astype(np.int32), 0, self.rows - 1)
+        return self.dist[r, c]
 
     def pose_clearance(self, poses: np.ndarray, template: np.ndarray) -> np.ndarray:
         """Smallest clearance of the car outline at each rear-axle pose (N, 3) -> (N,)."""
         if len(poses) == 0:
             return np.zeros(0, dtype=np.float32)
         return self.clearance(transform_points(poses, template)).min(axis=1)
+
+
+class CarChecker:
+    """Fast collision test of the car outline against a ``ClearanceMap`` with a safety margin.
+
+    Three stages, each vectorised over poses: (1) five circles that cover the car: all clear of the margin ->
+    free; (2) discs inside the car along its centre line: one within the margin of an obstacle -> blocked;
+    (3) only the poses left undecided pay the exact outline test.
+    """
+
+    def __init__(self, cmap: ClearanceMap, params: VehicleParams, margin: float, circles: int = 5) -> None:
+        self.cmap = cmap
+        self.margin = margin
+        rear = -(params.length / 2.0 - params.rear_axle_offset)
+        hw = params.width / 2.0
+        seg = params.length / circles
+        self.cover = np.stack([rear + seg * (np.arange(circles) + 0.5), np.zeros(circles)], axis=1)
+        self.cover_radius = math.hypot(seg / 2.0, hw)
+        n_in = max(2, math.ceil((params.length - 2 * hw) / 0.4) + 1)
+        self.inner = np.stack([np.linspace(rear + hw, rear + params.length - hw, n_in), np.zeros(n_in)], axis=1)
+        self.half_width = hw
+        self.template = footprint_template(params, spacing=min(0.2, 2 * margin))
+
+    def approx_clearance(self, poses: np.ndarray) -> np.ndarray:
+        """A lower bound of the outline's clearance at each pose (from the covering circles), (N,)."""
+        if len(poses) == 0:
+            return np.zeros(0, dtype=np.float32)
+        return self.cmap.clearance(transform_points(poses, self.cover)).min(axis=1) - self.cover_radius
+
+    def free(self, poses: np.ndarray, approx: np.ndarray | None = None) -> bool:
+        """Whether the outline keeps more than ``margin`` from every obstacle at all poses (N, 3)."""
+        if approx is None:
+            approx = self.approx_clearance(poses)
+        open_ = approx > self.margin
+        if open_.all():
+            return True
+        rest = poses[~open_]
+        inner = self.cmap.clearance(transform_points(rest, self.inner)).min(axis=1)
+        if (inner <= self.half_width + self.margin).any():
+            return False
+        return bool((self.cmap.pose_clearance(rest, self.template) > self.margin).all())
 
 
 def box_sdf(points: np.ndarray, poses: np.ndarray, x_min: float, x_max: float, half_width: float) -> np.ndarray:

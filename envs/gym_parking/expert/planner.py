@@ -28,10 +28,10 @@ from rsplan import curves, helpers
 
 from ..vehicle import VehicleParams, wrap_angle
 from .geometry import (
+    CarChecker,
     ClearanceMap,
     Primitive,
     SampledPath,
-    footprint_template,
     merge_primitives,
     primitives_end,
     sample_primitives,
@@ -91,11 +91,11 @@ class PlannerConfig:
     max_expansions: int = 4000
     time_limit: float = 1.5
     """Search budget, s (the search stops early once a solution exists and is not improving)."""
-    extra_expansions: int = 30
+    extra_expansions: int = 8
     """Expansions after the first solution, looking for a cheaper one."""
     shot_distance: float = 25.0
     """Only try Reeds-Shepp shots from nodes this close to the goal."""
-    check_step: float = 0.1
+    check_step: float = 0.2
     """Sampling step of collision checks along a path."""
 
 
@@ -131,7 +131,7 @@ class Planner:
         self.cmap = cmap
         self.params = params
         self.config = config or PlannerConfig()
-        self.template = footprint_template(params, spacing=min(0.2, 2 * self.config.margin))
+        self.checker = CarChecker(cmap, params, self.config.margin)
         k = 1.0 / self.config.turn_radius
         self._curvatures = (-k, -0.5 * k, 0.0, 0.5 * k, k)
 
@@ -150,17 +150,22 @@ class Planner:
             d_prev, k_prev = p.direction, p.curvature
         return cost
 
-    def clearance_along(self, start: tuple[float, float, float], prims: list[Primitive]) -> tuple[np.ndarray, float]:
-        """Clearance at samples along a chain of primitives and the sample spacing."""
+    def check_along(
+        self, start: tuple[float, float, float], prims: list[Primitive]
+    ) -> tuple[bool, np.ndarray, float]:
+        """(collision-free, approximate clearance per sample, sample spacing) along a chain of primitives."""
         sp = sample_primitives(start, prims, self.config.check_step)
-        return self.cmap.pose_clearance(sp.poses(), self.template), self.config.check_step
+        poses = sp.poses()
+        approx = self.checker.approx_clearance(poses)
+        return self.checker.free(poses, approx), approx, self.config.check_step
 
     def clearance_cost(self, clearance: np.ndarray, step: float) -> float:
+        """Cost of passing closer than ``soft_clearance`` to obstacles (clearance: lower bounds per sample)."""
         c = self.config
         return float(c.clearance_weight * np.maximum(0.0, c.soft_clearance - clearance).sum() * step)
 
     def pose_free(self, pose: tuple[float, float, float]) -> bool:
-        return bool(self.cmap.pose_clearance(np.array([pose]), self.template)[0] > self.config.margin)
+        return self.checker.free(np.array([pose], dtype=np.float64))
 
     # ------------------------------------------------------------------ goal
     def _goal_options(self, goal: GoalSpec) -> list[tuple[tuple[float, float, float], list[Primitive], float]]:
@@ -171,8 +176,7 @@ class Planner:
             pre = (gx - r * math.cos(gyaw), gy - r * math.sin(gyaw), gyaw)
             prims = [Primitive(0.0, 1 if r > 0 else -1, abs(r))] if abs(r) > 1e-6 else []
             if prims:
-                clear, _ = self.clearance_along(pre, prims)
-                if clear.min() <= self.config.margin:
+                if not self.check_along(pre, prims)[0]:
                     continue
             elif not self.pose_free(pre):
                 continue
@@ -197,10 +201,9 @@ class Planner:
                     cands.append((cost, prims))
         cands.sort(key=lambda t: t[0])
         for cost, prims in cands:
-            clear, step = self.clearance_along(pose, prims)
-            if clear.min() > self.config.margin:
-                total = cost + self.clearance_cost(clear, step)
-                return prims, total
+            ok, clear, step = self.check_along(pose, prims)
+            if ok:
+                return prims, cost + self.clearance_cost(clear, step)
         return None
 
     # ------------------------------------------------------------------ search
@@ -287,10 +290,10 @@ class Planner:
         safe_k = np.where(straight, 1.0, ks)[:, None]
         xc = np.where(straight[:, None], x + u * math.cos(yaw), x + (np.sin(yaw_c) - math.sin(yaw)) / safe_k)
         yc = np.where(straight[:, None], y + u * math.sin(yaw), y - (np.cos(yaw_c) - math.cos(yaw)) / safe_k)
-        poses = np.stack([xc, yc, yaw_c], axis=-1).reshape(-1, 3)
-        clear = self.cmap.pose_clearance(poses, self.template).reshape(len(ks), n)
+        poses = np.stack([xc, yc, yaw_c], axis=-1)
+        clear = self.checker.approx_clearance(poses.reshape(-1, 3)).reshape(len(ks), n)
         for j in range(len(ks)):
-            if clear[j].min() <= c.margin:
+            if not self.checker.free(poses[j], clear[j]):
                 continue
             prim = Primitive(float(ks[j]), int(ds[j]), c.step_length)
             g2 = g + self.path_cost([prim], d_prev, k_prev) + self.clearance_cost(clear[j], c.step_length / n)
