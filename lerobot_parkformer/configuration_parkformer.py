@@ -69,6 +69,8 @@ class ParkformerConfig(PreTrainedConfig):
     """"compact" (from scratch) or a torchvision EfficientNet (the paper: pretrained efficientnet_b4)."""
     backbone_channels: list[int] = field(default_factory=lambda: [16, 32, 64])
     """Stage widths of the compact backbone (strides 2, 4, 8)."""
+    backbone_blocks: list[int] = field(default_factory=lambda: [0, 1])
+    """Residual blocks after the stride-4 and stride-8 stages of the compact backbone."""
     backbone_weights_path: str | None = None
     """Optional torchvision state_dict file for an EfficientNet backbone (nothing is downloaded)."""
     depth_bins: int = 48
@@ -89,7 +91,12 @@ class ParkformerConfig(PreTrainedConfig):
     bev_channels: list[int] = field(default_factory=lambda: [48, 96])
     """BEV CNN stage widths, each stage a stride-2 conv + residual block."""
     token_grid: int = 16
-    """BEV tokens form a token_grid x token_grid grid (16 x 16 = 256 tokens, as in E2E Parking)."""
+    """BEV tokens form a token_grid x token_grid grid (16 x 16 = 256 tokens, as in E2E Parking); the goal
+    cross-attention (and its visualized map) works at this resolution."""
+    fusion_token_grid: int = 8
+    """Grid of the tokens entering the fusion transformer: the goal-aware tokens are average-pooled from
+    token_grid to this (CPU default 8 x 8 = 64 tokens, a 4x cheaper encoder and decoder memory); the paper-sized
+    config keeps 16 (no pooling)."""
 
     # --- Goal ---------------------------------------------------------------------------------------------
     goal_fusion: str = "cross_attention"
@@ -178,6 +185,12 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(f"d_motion must be divisible by n_motion_heads={self.n_motion_heads}")
         if self.d_model % 4 or self.d_motion % 2:
             raise ValueError("d_model must be divisible by 4 and d_motion by 2 (sine-cosine encodings)")
+        if self.token_grid % self.fusion_token_grid:
+            raise ValueError(
+                f"fusion_token_grid={self.fusion_token_grid} must divide token_grid={self.token_grid}"
+            )
+        if len(self.backbone_blocks) != 2:
+            raise ValueError(f"backbone_blocks needs 2 entries (stride 4, stride 8), got {self.backbone_blocks}")
         if len(self.backbone_channels) != 3:
             raise ValueError(f"backbone_channels needs 3 stage widths, got {self.backbone_channels}")
         if self.temperature <= 0:

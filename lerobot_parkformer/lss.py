@@ -24,19 +24,20 @@ IMAGE_STRIDE = 8
 class CompactBackbone(nn.Module):
     """Small ResNet-style CNN trained from scratch: (B, 3, H, W) in [0, 1] -> (B, C, H / 8, W / 8).
 
-    Three stride-2 stages with one residual block each on the last two. The default channels (16, 32, 64)
-    cost about 30 M multiply-adds per 128 x 128 camera, the budget that keeps 10 Hz closed loop on two CPU threads.
+    Three stride-2 conv stages; ``blocks[i]`` residual blocks follow the stride-4 (i = 0) and stride-8 (i = 1)
+    stages. The defaults (channels (16, 32, 64), blocks (0, 1)) cost about 30 M multiply-adds per 128 x 128
+    camera, the budget that keeps 10 Hz closed loop on two CPU threads with four cameras.
     """
 
-    def __init__(self, channels: Sequence[int] = (16, 32, 64)) -> None:
+    def __init__(self, channels: Sequence[int] = (16, 32, 64), blocks: Sequence[int] = (0, 1)) -> None:
         super().__init__()
         c0, c1, c2 = channels
         self.net = nn.Sequential(
             ConvBNReLU(3, c0, stride=2),
             ConvBNReLU(c0, c1, stride=2),
-            ResBlock(c1),
+            *[ResBlock(c1) for _ in range(blocks[0])],
             ConvBNReLU(c1, c2, stride=2),
-            ResBlock(c2),
+            *[ResBlock(c2) for _ in range(blocks[1])],
         )
         self.out_channels = c2
 
@@ -153,13 +154,17 @@ class LiftSplat(nn.Module):
         self.feat_size = (image_size[0] // IMAGE_STRIDE, image_size[1] // IMAGE_STRIDE)
         self.depth_head = nn.Conv2d(in_channels, depth_bins + out_channels, kernel_size=1)
         depths = depth_bin_centres(depth_bins, *depth_range)
-        cells = frustum_cells(rig, image_size, self.feat_size, depths, bev, z_range)
-        n_cells = bev.shape[0] * bev.shape[1]
-        # Invalid points go to one extra "dump" cell that is dropped after the scatter: no gather needed.
-        flat = torch.from_numpy(cells).reshape(-1)
-        flat = torch.where(flat < 0, torch.full_like(flat, n_cells), flat)
-        self.register_buffer("cell_index", flat, persistent=False)
-        self.n_valid_points = int((cells >= 0).sum())
+        cells = torch.from_numpy(frustum_cells(rig, image_size, self.feat_size, depths, bev, z_range))
+        # Only about a third of the frustum falls inside the grid and the height band, so the volume is built for
+        # the valid points alone: point_index indexes the flattened (N, D, h, w) depth probabilities,
+        # pixel_index the flattened (N, h, w) context pixels, cell_index the flattened BEV grid.
+        n, d, h, w = cells.shape
+        point = torch.nonzero(cells.reshape(-1) >= 0)[:, 0]
+        cam, rem = point // (d * h * w), point % (h * w)
+        self.register_buffer("point_index", point, persistent=False)
+        self.register_buffer("pixel_index", cam * (h * w) + rem, persistent=False)
+        self.register_buffer("cell_index", cells.reshape(-1)[point], persistent=False)
+        self.n_valid_points = int(point.numel())
 
     def lift(self, features: Tensor) -> tuple[Tensor, Tensor]:
         """features (B, N, C_img, h, w) -> (depth_logits (B, N, D, h, w), context (B, N, C, h, w))."""
@@ -169,15 +174,13 @@ class LiftSplat(nn.Module):
 
     def splat(self, depth_prob: Tensor, context: Tensor) -> Tensor:
         """depth_prob (B, N, D, h, w), context (B, N, C, h, w) -> bev (B, C, rows, cols) (sum pooling)."""
-        b = depth_prob.shape[0]
-        c = context.shape[2]
-        # Channels-last frustum volume (B, N, D, h, w, C) so each point's C features are contiguous.
-        vol = depth_prob.unsqueeze(-1) * context.permute(0, 1, 3, 4, 2).unsqueeze(2)
-        vol = vol.reshape(b, -1, c)
+        b, c = depth_prob.shape[0], context.shape[2]
+        prob = depth_prob.reshape(b, -1).index_select(1, self.point_index)  # (B, P)
+        ctx = context.permute(0, 1, 3, 4, 2).reshape(b, -1, c).index_select(1, self.pixel_index)  # (B, P, C)
         rows, cols = self.bev_shape
-        bev = vol.new_zeros(b, rows * cols + 1, c)
-        bev.index_add_(1, self.cell_index, vol)
-        return bev[:, :-1].reshape(b, rows, cols, c).permute(0, 3, 1, 2)
+        bev = ctx.new_zeros(b, rows * cols, c)
+        bev.index_add_(1, self.cell_index, prob.unsqueeze(-1) * ctx)
+        return bev.reshape(b, rows, cols, c).permute(0, 3, 1, 2)
 
     def forward(self, features: Tensor) -> tuple[Tensor, Tensor]:
         if features.shape[1] != self.n_cams or tuple(features.shape[-2:]) != self.feat_size:

@@ -7,8 +7,9 @@ Data flow (B = batch, N = token_grid^2 BEV tokens, D = d_model + d_motion)::
       [goal_fusion="concat": + a goal-square channel]
     BEV --BevEncoder--> tokens (B, N, d_model) + 2D sine-cosine encoding
       --GoalBevAttention(goal)--> goal-aware tokens (B, N, d_model)          [goal_fusion="cross_attention"]
-    state, pedestrians --EgoPedestrianEncoder--> motion context (B, N, d_motion), predicted trajectories
-    concat(features) + learnable positions --FusionEncoder--> memory (B, N, D)
+      --average pool to fusion_token_grid--> (B, N_f, d_model)               [CPU default 16 -> 8]
+    state, pedestrians --EgoPedestrianEncoder--> motion context (B, N_f, d_motion), predicted trajectories
+    concat(features) + learnable positions --fusion TransformerEncoder--> memory (B, N_f, D)
     [BOS, a_0, s_0, g_0, ..., EOS] --ControlDecoder(memory)--> logits (B, 3 (T+1) + 1, vocab)
 
 ``ParkformerPolicy`` is the LeRobot policy around ``ParkformerModel``.
@@ -303,12 +304,12 @@ class ParkformerModel(nn.Module):
         self.config = config
         spec = config.bev_spec
         self.bev_shape = spec.shape
-        self.n_tokens = config.token_grid**2
+        self.n_tokens = config.fusion_token_grid**2
         dim = config.d_model + config.d_motion
 
         if config.perception == "cameras":
             if config.backbone == "compact":
-                self.backbone: nn.Module = CompactBackbone(config.backbone_channels)
+                self.backbone: nn.Module = CompactBackbone(config.backbone_channels, config.backbone_blocks)
             else:
                 self.backbone = EfficientNetBackbone(config.backbone, config.backbone_weights_path)
             self.lss = LiftSplat(
@@ -414,6 +415,10 @@ class ParkformerModel(nn.Module):
         tokens = self.bev_encoder(bev).flatten(2).transpose(1, 2) + self.bev_pe  # (B, N, d_model)
         if cfg.goal_fusion == "cross_attention":
             tokens, aux["goal_attention"] = self.goal_attn(tokens, goal)
+        if cfg.fusion_token_grid != cfg.token_grid:
+            g = cfg.token_grid
+            grid = tokens.transpose(1, 2).reshape(tokens.shape[0], -1, g, g)
+            tokens = F.adaptive_avg_pool2d(grid, cfg.fusion_token_grid).flatten(2).transpose(1, 2)
         future = batch.get(OBS_PEDESTRIANS_FUTURE) if with_future else None
         motion, aux["ped_pred"], aux["ped_present"] = self.motion(
             batch[OBS_STATE].float(), batch.get(OBS_PEDESTRIANS), future

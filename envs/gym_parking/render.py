@@ -39,6 +39,8 @@ MAX_DEPTH = 1000.0
 """Depth of the sky and cap of every depth value, m."""
 NEAR_PLANE = 0.05
 """Camera-frame z of the near clipping plane, m."""
+MIN_FACE_AREA = 0.5
+"""Faces whose image is smaller than this (square pixels) are not drawn (edge-on slivers)."""
 DEFAULT_MAX_RANGE = 30.0
 """Objects whose footprint is farther than this from a camera are not drawn in it (the ground still is), m."""
 GROUND_RESOLUTION = 0.05
@@ -63,6 +65,11 @@ _DEFAULT_EGO = VehicleParams()
 _SHIFT = 4
 """Fractional bits of the fixed-point vertices given to OpenCV's fillers (1/16 px)."""
 _ONE = float(1 << _SHIFT)
+_BEV_SHRINK = 0.75
+"""Share of the filler's half-cell overdraw taken off BEV rectangles: measured on random rectangles, it balances the
+cells set outside against those missed inside (so BEV areas are unbiased, boundaries right to within a cell)."""
+_BEV_CIRCLE_SHRINK = 0.4
+"""The same for the pedestrian discs, in cells of radius."""
 _MAX_PIECE = 5.0
 """Boxes longer than this are cut into pieces for the painter's sort; cars (< 5 m) stay whole."""
 _PED_BODY_TOP = 0.82
@@ -247,10 +254,34 @@ def paint_ground(scene: Scene, res: float = GROUND_RESOLUTION, margin: float = G
     inside = np.array([[x_min, y_min], [x_max, y_min], [x_max, y_max], [x_min, y_max]])
     cv2.fillConvexPoly(tex, frame.to_fixed(inside), ASPHALT, cv2.LINE_8, _SHIFT)
     for a, b in scene.lines:
-        cv2.fillConvexPoly(tex, frame.to_fixed(line_polygon(a, b, scene.line_width)), LINE_WHITE, cv2.LINE_AA, _SHIFT)
+        cv2.fillConvexPoly(
+            tex, frame.to_fixed(line_polygon(a, b, scene.line_width)), LINE_WHITE, cv2.LINE_AA, _SHIFT
+        )
     for poly in target_marking(scene.target):
         cv2.fillConvexPoly(tex, frame.to_fixed(poly), TARGET_RED, cv2.LINE_AA, _SHIFT)
     return tex, frame
+
+
+def shrink_rectangles(corners: np.ndarray, amount: float) -> np.ndarray:
+    """Rectangles (..., 4, 2) (corners in order around the rectangle) with each side moved inwards.
+
+    Each side moves by ``amount`` times the half-pixel square's support along its normal, 0.5 (|n_x| + |n_y|) pixels:
+    OpenCV's inclusive filler paints about that much beyond a polygon, so the shrunk rectangle comes out close to
+    "pixels whose centre lies inside". Sides never cross: at least 0.01 px of each half-extent is kept.
+    """
+    c = np.asarray(corners, dtype=np.float64)
+    centre = c.mean(axis=-2, keepdims=True)
+    e1 = c[..., 1, :] - c[..., 0, :]
+    e2 = c[..., 3, :] - c[..., 0, :]
+    n1 = np.linalg.norm(e1, axis=-1, keepdims=True)
+    n2 = np.linalg.norm(e2, axis=-1, keepdims=True)
+    u, v = e1 / np.maximum(n1, 1e-12), e2 / np.maximum(n2, 1e-12)
+    h = amount * 0.5 * (np.abs(u[..., :1]) + np.abs(u[..., 1:]))  # the same for both sides of a rectangle
+    a = np.maximum(n1 / 2 - h, 0.01)[..., None, :]
+    b = np.maximum(n2 / 2 - h, 0.01)[..., None, :]
+    signs_u = np.array([-1.0, 1.0, 1.0, -1.0])[:, None]
+    signs_v = np.array([-1.0, -1.0, 1.0, 1.0])[:, None]
+    return centre + signs_u * a * u[..., None, :] + signs_v * b * v[..., None, :]
 
 
 def split_box(box: Box, max_piece: float = _MAX_PIECE) -> list[tuple[Box, tuple[bool, bool, bool, bool]]]:
@@ -270,16 +301,18 @@ def split_box(box: Box, max_piece: float = _MAX_PIECE) -> list[tuple[Box, tuple[
         for iy in range(ny):
             u = -box.length / 2 + (ix + 0.5) * pl
             v = -box.width / 2 + (iy + 0.5) * pw
-            piece = Box(box.x + u * c - v * s, box.y + u * s + v * c, box.yaw, pl, pw, box.height, box.color, box.kind)
+            piece = Box(
+                box.x + u * c - v * s, box.y + u * s + v * c, box.yaw, pl, pw, box.height, box.color, box.kind
+            )
             out.append((piece, (iy > 0, ix < nx - 1, iy < ny - 1, ix > 0)))
     return out
 
 
 def _prism_faces(k: int) -> np.ndarray:
-    """Vertex indices (k + top quads, 4) of a k-gon prism with bottom vertices 0..k-1 and top k..2k-1 (CCW).
+    """Vertex indices (top quads + k, 4) of a k-gon prism with bottom vertices 0..k-1 and top k..2k-1 (CCW).
 
-    Sides are quads; the top polygon is fanned into quads (k = 4: one quad, k = 8: three). The bottom is never seen
-    (it lies on the ground) and is left out.
+    The top polygon is split into quads (k = 4: one quad, k = 8: three), then come the k side quads, side i from
+    vertex i to i + 1. The bottom is never seen (it lies on the ground) and is left out.
     """
     sides = [[i, (i + 1) % k, k + (i + 1) % k, k + i] for i in range(k)]
     if k == 4:
@@ -288,7 +321,9 @@ def _prism_faces(k: int) -> np.ndarray:
         tops = [[8, 9, 10, 11], [8, 11, 12, 15], [12, 13, 14, 15]]
     else:
         raise ValueError(f"Unsupported prism with {k} sides.")
-    return np.array(sides + tops, dtype=np.int64)
+    # Tops first: faces of one object are drawn in this order, and a roof at about the camera's height is a sliver
+    # whose rim (the filler is inclusive) should not paint over the side face below it.
+    return np.array(tops + sides, dtype=np.int64)
 
 
 _BOX_FACES = _prism_faces(4)
@@ -393,10 +428,13 @@ class SceneRenderer:
         self._pos_ce = ext[:, :3, 3]
         k = np.stack([c.k for c in self._cams])
         self._focal = k[:, [0, 1], [0, 1]]  # (C, 2) fx, fy
-        self._centre = k[:, [0, 1], [2, 2]] - 0.5  # (C, 2) principal point in OpenCV's pixel-centre-at-integer
+        # (C, 2) principal point in OpenCV's drawing coordinates, where pixel centres are at integers.
+        self._centre = k[:, [0, 1], [2, 2]] - 0.5
         # Frustum half-widths (x / z, y / z) with one pixel of slack: OpenCV's filler covers pixels whose centre is up
         # to about half a pixel outside a polygon.
-        self._tan = np.stack([(self.width / 2.0 + 1.0) / k[:, 0, 0], (self.height / 2.0 + 1.0) / k[:, 1, 1]], axis=1)
+        self._tan = np.stack(
+            [(self.width / 2.0 + 1.0) / k[:, 0, 0], (self.height / 2.0 + 1.0) / k[:, 1, 1]], axis=1
+        )
         self._build_boxes()
         self._build_pedestrian_template()
         self._ped_capacity = -1
@@ -416,7 +454,9 @@ class SceneRenderer:
         rows = ground.any(axis=1)
         horizon_row = int(np.argmax(rows)) if rows.any() else h
         if not (np.array_equal(rows, ground.all(axis=1)) and rows[horizon_row:].all()):
-            raise ValueError(f"Camera {spec.name!r}: the horizon is not a row boundary; only roll-free rigs work.")
+            raise ValueError(
+                f"Camera {spec.name!r}: the horizon is not a row boundary; only roll-free rigs work."
+            )
         # Sky: from the horizon colour at the horizon to the zenith colour straight up, by ray elevation.
         rot = spec.rotation_cam_to_ego()
         v = np.arange(horizon_row) + 0.5
@@ -431,8 +471,8 @@ class SceneRenderer:
             ground_ego=np.ascontiguousarray(pixel_ground_points(spec, w, h)[horizon_row:], dtype=np.float32),
             ground_depth=ground_depth_map(spec, w, h),
             sky=np.ascontiguousarray(sky),
-            xn=(np.arange(w) + 0.5 - k[0, 2]) / k[0, 0],
-            yn=(np.arange(h) + 0.5 - k[1, 2]) / k[1, 1],
+            xn=((np.arange(w) + 0.5 - k[0, 2]) / k[0, 0]).astype(np.float32),
+            yn=((np.arange(h) + 0.5 - k[1, 2]) / k[1, 1]).astype(np.float32),
         )
 
     def _build_boxes(self) -> None:
@@ -452,7 +492,7 @@ class SceneRenderer:
             yaw[i] = b.yaw
             half[i] = (b.length / 2.0, b.width / 2.0)
             for f, idx in enumerate(_BOX_FACES):
-                if f < 4 and open_sides[f]:
+                if f >= 1 and open_sides[f - 1]:  # face 0 is the top, faces 1-4 the sides in footprint order
                     continue
                 faces.append(idx + 8 * i)
                 face_obj.append(i)
@@ -524,7 +564,9 @@ class SceneRenderer:
         dist = np.hypot(np.maximum(ex, 0.0), np.maximum(ey, 0.0))
         if len(peds) == 0:
             return dist
-        body = np.maximum(np.hypot(cam_xy[:, 0:1] - peds[:, 0], cam_xy[:, 1:2] - peds[:, 1]) - PEDESTRIAN_RADIUS, 0.0)
+        body = np.maximum(
+            np.hypot(cam_xy[:, 0:1] - peds[:, 0], cam_xy[:, 1:2] - peds[:, 1]) - PEDESTRIAN_RADIUS, 0.0
+        )
         # The head sits on the body: draw it just after the body so that it covers the body's top seen from above.
         ped = np.stack([body, body - 1e-3], axis=-1).reshape(len(cam_xy), -1)
         return np.concatenate([dist, ped], axis=1)
@@ -533,28 +575,43 @@ class SceneRenderer:
         spec = self.bev_spec
         self._bev_shape = spec.shape
         boxes = [b for b in self.scene.boxes if b.kind in (KIND_VEHICLE, KIND_OBSTACLE)]
-        self._bev_fp = np.array([footprint(b.x, b.y, b.yaw, b.length, b.width) for b in boxes]).reshape(-1, 4, 2)
+        self._bev_fp = np.array([footprint(b.x, b.y, b.yaw, b.length, b.width) for b in boxes]).reshape(
+            -1, 4, 2
+        )
         self._bev_centre = np.array([(b.x, b.y) for b in boxes]).reshape(-1, 2)
         self._bev_radius = np.array([math.hypot(b.length, b.width) / 2.0 for b in boxes])
         vehicle, obstacle = BEV_CLASSES.index("vehicle"), BEV_CLASSES.index("obstacle")
-        self._bev_channel = np.array([vehicle if b.kind == KIND_VEHICLE else obstacle for b in boxes], dtype=np.int64)
+        self._bev_channel = np.array(
+            [vehicle if b.kind == KIND_VEHICLE else obstacle for b in boxes], dtype=np.int64
+        )
         t = self.scene.target
         self._bev_target = footprint(t.x, t.y, t.yaw, t.length, t.width)
         self._bev_target_radius = math.hypot(t.length, t.width) / 2.0
         # Grid half-diagonal plus a cell: shapes whose bounding circle stays beyond it cannot touch the grid.
-        self._bev_reach = math.hypot(max(abs(spec.x_min), abs(spec.x_max)), max(abs(spec.y_min), abs(spec.y_max)))
+        self._bev_reach = math.hypot(
+            max(abs(spec.x_min), abs(spec.x_max)), max(abs(spec.y_min), abs(spec.y_max))
+        )
         self._bev_reach += spec.resolution
         ego = np.zeros(self._bev_shape, dtype=np.uint8)
         p = self.ego_params
-        cv2.fillConvexPoly(ego, self._bev_fixed(footprint(0.0, 0.0, 0.0, p.length, p.width)), 1, cv2.LINE_8, _SHIFT)
+        cv2.fillConvexPoly(
+            ego, self._bev_fixed(footprint(0.0, 0.0, 0.0, p.length, p.width)), 1, cv2.LINE_8, _SHIFT
+        )
         self._bev_ego = ego
 
-    def _bev_fixed(self, xy_ego: np.ndarray) -> np.ndarray:
-        """Ego-frame points (..., 2) to fixed-point BEV raster coordinates (col = y side, row = x side)."""
+    def _bev_fixed(self, xy_ego: np.ndarray, rect: bool = True) -> np.ndarray:
+        """Ego-frame points (..., 2) to fixed-point BEV raster coordinates (col = y side, row = x side).
+
+        With ``rect`` the input is rectangles (..., 4, 2), shrunk so that OpenCV's filler (which also paints cells
+        whose centre is up to about half a cell outside) sets the cells whose centre the rectangle covers.
+        """
         s = self.bev_spec
         col = (xy_ego[..., 1] - s.y_min) / s.resolution - 0.5
         row = (xy_ego[..., 0] - s.x_min) / s.resolution - 0.5
-        return np.rint(np.stack([col, row], axis=-1) * _ONE).astype(np.int32)
+        pts = np.stack([col, row], axis=-1)
+        if rect:
+            pts = shrink_rectangles(pts, _BEV_SHRINK)
+        return np.rint(pts * _ONE).astype(np.int32)
 
     # ------------------------------------------------------------------------------------------------ cameras
     def render_cameras(
@@ -586,7 +643,9 @@ class SceneRenderer:
         n_cam = len(self._cams)
         # Every vertex into every camera at once: p_cam = (p - pos) R = p R - pos R.
         rcat = rot.transpose(1, 0, 2).reshape(3, 3 * n_cam)
-        pc = (verts @ rcat).reshape(nv, n_cam, 3).transpose(1, 0, 2) - np.einsum("cj,cjk->ck", pos, rot)[:, None]
+        pc = (verts @ rcat).reshape(nv, n_cam, 3).transpose(1, 0, 2) - np.einsum("cj,cjk->ck", pos, rot)[
+            :, None
+        ]
         z = pc[..., 2]
         # Outcodes (Cohen-Sutherland): bit 0 behind the near plane, bits 1-4 outside a side of the frustum. A convex
         # face is outside the view when all its vertices share a bit; it needs near clipping when any has bit 0.
@@ -604,12 +663,18 @@ class SceneRenderer:
         clip = (np.bitwise_or.reduce(fcode, axis=2) & 1).astype(bool)
         facing = (self._normals[:nf] @ pos.T).T > self._offsets[:nf]  # back-face culling
         dist = self._object_distances(pos[:, :2], peds)[:, self._face_obj[:nf]]  # (C, F) painter's sort key
-        keep = facing & inside & (dist < self.max_range)
-        # Pixel coordinates of every vertex, in OpenCV's fixed point; vertices behind the near plane are only used
-        # by faces that get clipped and re-projected.
+        # Pixel coordinates of every vertex; vertices behind the near plane are only used by faces that get clipped
+        # and re-projected.
         zs = np.maximum(z, NEAR_PLANE)[..., None]
         uv = pc[..., :2] / zs * self._focal[:, None] + self._centre[:, None]
         fixed = np.rint(uv * _ONE).astype(np.int32)
+        # Faces seen almost edge-on (a car roof at the camera's height) project to slivers far thinner than a pixel,
+        # which the inclusive filler would still paint a pixel wide: skip faces under MIN_FACE_AREA square pixels.
+        # The area of a quad is half the cross product of its diagonals.
+        d1 = uv[:, faces[:, 2]] - uv[:, faces[:, 0]]
+        d2 = uv[:, faces[:, 3]] - uv[:, faces[:, 1]]
+        big = np.abs(d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]) >= 2.0 * MIN_FACE_AREA
+        keep = facing & inside & (dist < self.max_range) & (big | clip)
         # Ground: every camera's ground pixels have fixed ego-frame ground points; one affine map (the same for all
         # cameras) takes them to texture coordinates, and remap samples the texture there.
         tex = (self._ground_from_world @ np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]]))[:2]
@@ -632,7 +697,9 @@ class SceneRenderer:
             fidx = np.flatnonzero(keep[ci])
             fidx = fidx[np.argsort(-dist[ci, fidx], kind="stable")]  # far to near
             ids = np.zeros((self.height, self.width), dtype=np.int32) if depth else None
-            self._fill_faces(img, ids, ci, fixed[ci][faces[fidx]], self._colours[fidx], clip[ci, fidx], fidx, pc[ci])
+            self._fill_faces(
+                img, ids, ci, fixed[ci][faces[fidx]], self._colours[fidx], clip[ci, fidx], fidx, pc[ci]
+            )
             pixels[cam.spec.name] = img
             if depths is not None:
                 depths[cam.spec.name] = self._depth_image(cam, ids, fidx, pc[ci], rot[ci])
@@ -671,23 +738,24 @@ class SceneRenderer:
         self, cam: _Camera, ids: np.ndarray, fidx: np.ndarray, pc: np.ndarray, rot: np.ndarray
     ) -> np.ndarray:
         """z-depth (H, W) float32 of what ``_fill_faces`` drew: the ground's, or that of the face plane in ``ids``."""
-        out = cam.ground_depth.copy()
-        rows, cols = np.nonzero(ids)
-        if len(rows) == 0:
-            return out
+        if len(fidx) == 0:
+            return cam.ground_depth.copy()
         fv = pc[self._faces[fidx]]  # (F, 4, 3)
         # Face plane in the camera frame: n . p = d. On the ray p = z (xn, yn, 1): 1/z = (n_x xn + n_y yn + n_z) / d.
+        # Row 0 of the table stands for "no face" and is replaced by the ground below.
         n_c = self._normals[fidx] @ rot  # R^T n for each face
-        coef = n_c / np.einsum("fj,fj->f", n_c, fv[:, 0])[:, None]
-        zmin = np.maximum(fv[..., 2].min(axis=1), NEAR_PLANE)
-        zmax = np.maximum(fv[..., 2].max(axis=1), NEAR_PLANE)
-        k = ids[rows, cols] - 1
-        inv = coef[k, 0] * cam.xn[cols] + coef[k, 1] * cam.yn[rows] + coef[k, 2]
-        with np.errstate(divide="ignore"):
-            zf = np.where(inv > 0.0, 1.0 / inv, zmax[k])
+        table = np.zeros((len(fidx) + 1, 5), dtype=np.float32)
+        table[1:, :3] = n_c / np.einsum("fj,fj->f", n_c, fv[:, 0])[:, None]
+        table[1:, 3] = np.maximum(fv[..., 2].min(axis=1), NEAR_PLANE)
+        table[1:, 4] = np.maximum(fv[..., 2].max(axis=1), NEAR_PLANE)
+        table[0, 2] = table[0, 3] = table[0, 4] = 1.0
+        t = np.take(table, ids, axis=0)  # (H, W, 5); much faster than table[ids]
+        inv = t[..., 0] * cam.xn[None, :] + t[..., 1] * cam.yn[:, None] + t[..., 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = np.where(inv > 0.0, 1.0 / inv, t[..., 4])
         # Rim pixels may lie just off their face (the filler is inclusive): keep them within the face's z range.
-        out[rows, cols] = np.minimum(np.clip(zf, zmin[k], zmax[k]), MAX_DEPTH)
-        return out
+        np.clip(z, t[..., 3], t[..., 4], out=z)
+        return np.where(ids > 0, np.minimum(z, MAX_DEPTH), cam.ground_depth).astype(np.float32)
 
     # ------------------------------------------------------------------------------------------------ BEV
     def render_bev(self, ego_pose: tuple[float, float, float], pedestrians_xy: np.ndarray) -> np.ndarray:
@@ -720,12 +788,16 @@ class SceneRenderer:
         t = self.scene.target
         if math.hypot(t.x - x, t.y - y) - self._bev_target_radius < self._bev_reach:
             cv2.fillConvexPoly(
-                bev[BEV_CLASSES.index("target")], self._bev_fixed((self._bev_target - origin) @ rot.T), 1, line8, _SHIFT
+                bev[BEV_CLASSES.index("target")],
+                self._bev_fixed((self._bev_target - origin) @ rot.T),
+                1,
+                line8,
+                _SHIFT,
             )
         peds = np.asarray(pedestrians_xy, dtype=np.float64).reshape(-1, 2)
         if len(peds):
-            centres = self._bev_fixed((peds - origin) @ rot.T).tolist()
-            radius = int(round(PEDESTRIAN_RADIUS / self.bev_spec.resolution * _ONE))
+            centres = self._bev_fixed((peds - origin) @ rot.T, rect=False).tolist()
+            radius = int(round((PEDESTRIAN_RADIUS / self.bev_spec.resolution - _BEV_CIRCLE_SHRINK) * _ONE))
             channel = bev[BEV_CLASSES.index("pedestrian")]
             for cpt in centres:
                 cv2.circle(channel, cpt, radius, 1, -1, line8, _SHIFT)
@@ -798,7 +870,9 @@ class SceneRenderer:
             cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, aa)
         return img
 
-    def _draw_ego(self, img: np.ndarray, frame: GroundFrame, x: float, y: float, yaw: float, steer: float) -> None:
+    def _draw_ego(
+        self, img: np.ndarray, frame: GroundFrame, x: float, y: float, yaw: float, steer: float
+    ) -> None:
         """Ego body in ``EGO_COLOUR`` with a white arrow along its heading and its front wheels turned by ``steer``."""
         p = self.ego_params
         aa = cv2.LINE_AA

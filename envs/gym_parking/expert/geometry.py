@@ -184,17 +184,33 @@ class ClearanceMap:
     the transform measures between), so the grid never over-states clearance.
     """
 
-    def __init__(self, scene: Scene, resolution: float = 0.05, pad: float = 0.5) -> None:
-        x0, y0, x1, y1 = scene.bounds
+    def __init__(
+        self,
+        scene: Scene,
+        resolution: float = 0.025,
+        region: tuple[float, float, float, float] | None = None,
+        pad: float = 0.5,
+    ) -> None:
+        """Rasterise ``scene.boxes``; only ``region`` (x0, y0, x1, y1; clipped to the map) counts as free.
+
+        A region around the start and the goal keeps the grid small enough for a fine resolution (the fine grid
+        keeps the conservative offset, 1.5 cells, small against the 0.33 m between a parked car and the kerb).
+        """
+        bx0, by0, bx1, by1 = scene.bounds
+        if region is None:
+            region = scene.bounds
+        x0, y0 = max(bx0, region[0]), max(by0, region[1])
+        x1, y1 = min(bx1, region[2]), min(by1, region[3])
         self.resolution = resolution
         self.origin = (x0 - pad, y0 - pad)
+        self.region = (x0, y0, x1, y1)
         self.cols = math.ceil((x1 - x0 + 2 * pad) / resolution)
         self.rows = math.ceil((y1 - y0 + 2 * pad) / resolution)
         free = np.zeros((self.rows, self.cols), dtype=np.uint8)
-        # Inside the map bounds is free; leaving the map ends an episode, so the edge counts as an obstacle.
+        # Inside the region (within the map) is free; leaving the map ends an episode, so its edge is an obstacle.
         c0, r0 = self._cell(x0, y0)
         c1, r1 = self._cell(x1, y1)
-        free[r0 : r1 + 1, c0 : c1 + 1] = 1
+        free[r0:r1, c0:c1] = 1
         for box in scene.boxes:
             pix = (box_corners(box) - np.array(self.origin)) / resolution - 0.5
             cv2.fillConvexPoly(free, np.round(pix * 16).astype(np.int32), 0, lineType=cv2.LINE_8, shift=4)

@@ -95,7 +95,12 @@ class PlannerConfig:
     """Expansions after the first solution, looking for a cheaper one."""
     shot_distance: float = 25.0
     """Only try Reeds-Shepp shots from nodes this close to the goal."""
+    shot_all_first: int = 16
+    """Shots from each of the first expansions, then from every ``shot_every``-th (a shot costs ~10 expansions)."""
+    shot_every: int = 3
     check_step: float = 0.2
+    search: str = "both"
+    """``reverse`` (grow the tree from the goal), ``forward`` (from the start) or ``both`` (reverse, then forward)."""
     """Sampling step of collision checks along a path."""
 
 
@@ -136,13 +141,21 @@ class Planner:
         self._curvatures = (-k, -0.5 * k, 0.0, 0.5 * k, k)
 
     # ------------------------------------------------------------------ costs and checks
-    def path_cost(self, prims: list[Primitive], prev_direction: int = 0, prev_curvature: float | None = None) -> float:
-        """Length-based cost of a chain of primitives (no clearance term)."""
+    def path_cost(
+        self,
+        prims: list[Primitive],
+        prev_direction: int = 0,
+        prev_curvature: float | None = None,
+        flip: bool = False,
+    ) -> float:
+        """Length-based cost of a chain of primitives (no clearance term). ``flip``: the chain will be driven
+        backwards (search from the goal), so its forward pieces are the ones driven in reverse."""
         c = self.config
         cost = 0.0
         d_prev, k_prev = prev_direction, prev_curvature
+        rev_dir = 1 if flip else -1
         for p in prims:
-            cost += p.length * (1.0 + (c.reverse_weight if p.direction < 0 else 0.0))
+            cost += p.length * (1.0 + (c.reverse_weight if p.direction == rev_dir else 0.0))
             if d_prev and p.direction != d_prev:
                 cost += c.cusp_cost
             elif k_prev is not None and d_prev:
@@ -190,13 +203,14 @@ class Planner:
         prev_direction: int = 0,
         prev_curvature: float | None = None,
         cost_bound: float = math.inf,
+        flip: bool = False,
     ) -> tuple[list[Primitive], float] | None:
         """Cheapest collision-free Reeds-Shepp + runway path from ``pose`` to the goal, or None."""
         cands = []
         for pre, runway, bonus in options:
             for word in reeds_shepp_words(pose, pre, self.config.turn_radius):
                 prims = merge_primitives(word + runway)
-                cost = self.path_cost(prims, prev_direction, prev_curvature) - bonus
+                cost = self.path_cost(prims, prev_direction, prev_curvature, flip) - bonus
                 if cost < cost_bound:
                     cands.append((cost, prims))
         cands.sort(key=lambda t: t[0])
@@ -220,38 +234,79 @@ class Planner:
         return max(d, 0.5 * self.config.turn_radius * abs(wrap_angle(goal[2] - yaw)))
 
     def plan(self, start: tuple[float, float, float], goal: GoalSpec) -> PlanResult:
-        """Plan from a rear-axle start pose (standing still, any gear) to ``goal``."""
-        c = self.config
+        """Plan from a rear-axle start pose (standing still, any gear) to ``goal``.
+
+        The search grows from the goal first (it plans the way OUT of the slot and reverses it): the tight part of
+        a manoeuvre is next to the slot, where a tree rooted there branches most. If that fails it searches from
+        the start.
+        """
         t0 = time.perf_counter()
         options = self._goal_options(goal)
         if not options:
             return PlanResult(None, math.inf, 0, 0, time.perf_counter() - t0)
-        gpose = options[0][0]
-        # Node: (x, y, yaw, g, parent, primitive, direction, curvature)
-        nodes: list[tuple[float, float, float, float, int, Primitive | None, int, float | None]] = [
-            (start[0], start[1], start[2], 0.0, -1, None, 0, None)
-        ]
-        open_heap = [(c.heuristic_weight * self._heuristic(*start, gpose), 0)]
+        order = {"reverse": (True,), "forward": (False,), "both": (True, False)}[self.config.search]
+        total_exp = total_shots = 0
+        for from_goal in order:
+            res = self._search(start, options, from_goal, t0)
+            total_exp += res.expansions
+            total_shots += res.shots
+            if res.path is not None:
+                res.expansions, res.shots = total_exp, total_shots
+                res.time = time.perf_counter() - t0
+                return res
+        return PlanResult(None, math.inf, total_exp, total_shots, time.perf_counter() - t0)
+
+    def _search(
+        self,
+        start: tuple[float, float, float],
+        options: list[tuple[tuple[float, float, float], list[Primitive], float]],
+        from_goal: bool,
+        t0: float,
+    ) -> PlanResult:
+        """One hybrid A* run: from the start towards the goal options, or (``from_goal``) from the goal options
+        (driving out of the slot) towards the start."""
+        c = self.config
+        # Node: (x, y, yaw, g, parent, primitive, direction, curvature); roots have parent -1 and carry their
+        # prefix (the reversed runway when searching from the goal) in ``prefixes``.
+        nodes: list[tuple[float, float, float, float, int, Primitive | None, int, float | None]] = []
+        prefixes: dict[int, list[Primitive]] = {}
+        if from_goal:
+            target = start
+            shot_options = [(start, [], 0.0)]
+            for pre, runway, bonus in options:
+                rev = reverse_primitives(runway)
+                g0 = self.path_cost(rev, flip=True) - bonus
+                d0 = rev[-1].direction if rev else 0
+                prefixes[len(nodes)] = rev
+                nodes.append((pre[0], pre[1], pre[2], g0, -1, None, d0, 0.0 if rev else None))
+        else:
+            target = options[0][0]
+            shot_options = options
+            prefixes[0] = []
+            nodes.append((start[0], start[1], start[2], 0.0, -1, None, 0, None))
+        open_heap = [(n[3] + c.heuristic_weight * self._heuristic(n[0], n[1], n[2], target), i) for i, n in enumerate(nodes)]
+        heapq.heapify(open_heap)
         closed: dict[tuple[int, int, int], float] = {}
         best: tuple[float, int, list[Primitive]] | None = None
         expansions = shots = since_best = 0
         step_samples = np.linspace(0.0, c.step_length, max(2, math.ceil(c.step_length / c.check_step)) + 1)[1:]
         while open_heap:
             f, idx = heapq.heappop(open_heap)
-            x, y, yaw, g, _, _, d_prev, k_prev = nodes[idx]
+            x, y, yaw, g, parent, _, d_prev, k_prev = nodes[idx]
             key = self._key(x, y, yaw)
-            if key in closed and closed[key] <= g - 1e-9 and idx != 0:
+            if parent >= 0 and key in closed and closed[key] <= g - 1e-9:
                 continue
             closed[key] = g
             if best is not None:
                 # f is weighted; the unweighted bound g + h still prunes nodes that cannot beat the best.
-                if g + self._heuristic(x, y, yaw, gpose) >= best[0]:
+                if g + self._heuristic(x, y, yaw, target) >= best[0]:
                     continue
             expansions += 1
-            if math.hypot(gpose[0] - x, gpose[1] - y) < c.shot_distance:
+            scheduled = expansions <= c.shot_all_first or expansions % c.shot_every == 0
+            if scheduled and math.hypot(target[0] - x, target[1] - y) < c.shot_distance:
                 shots += 1
                 bound = best[0] - g if best is not None else math.inf
-                res = self.shot((x, y, yaw), options, d_prev, k_prev, bound)
+                res = self.shot((x, y, yaw), shot_options, d_prev, k_prev, bound, flip=from_goal)
                 if res is not None:
                     prims, cost = res
                     if best is None or g + cost < best[0]:
@@ -263,21 +318,23 @@ class Planner:
                     break
             if expansions >= c.max_expansions or time.perf_counter() - t0 > c.time_limit:
                 break
-            self._expand(idx, nodes, open_heap, closed, step_samples, gpose)
+            self._expand(idx, nodes, open_heap, closed, step_samples, target, from_goal)
         elapsed = time.perf_counter() - t0
         if best is None:
             return PlanResult(None, math.inf, expansions, shots, elapsed)
         total, idx, tail = best
         chain: list[Primitive] = []
-        while idx > 0:
-            node = nodes[idx]
-            chain.append(node[5])
-            idx = node[4]
-        prims = merge_primitives(chain[::-1] + tail)
+        while nodes[idx][4] >= 0:
+            chain.append(nodes[idx][5])
+            idx = nodes[idx][4]
+        prims = prefixes[idx] + chain[::-1] + tail
+        if from_goal:
+            prims = reverse_primitives(prims)
+        prims = merge_primitives(prims)
         path = sample_primitives(start, prims, step=0.05)
         return PlanResult(path, total, expansions, shots, elapsed, prims)
 
-    def _expand(self, idx, nodes, open_heap, closed, step_samples, gpose) -> None:
+    def _expand(self, idx, nodes, open_heap, closed, step_samples, target, flip: bool) -> None:
         c = self.config
         x, y, yaw, g, _, _, d_prev, k_prev = nodes[idx]
         n = len(step_samples)
@@ -296,14 +353,19 @@ class Planner:
             if not self.checker.free(poses[j], clear[j]):
                 continue
             prim = Primitive(float(ks[j]), int(ds[j]), c.step_length)
-            g2 = g + self.path_cost([prim], d_prev, k_prev) + self.clearance_cost(clear[j], c.step_length / n)
+            g2 = g + self.path_cost([prim], d_prev, k_prev, flip) + self.clearance_cost(clear[j], c.step_length / n)
             nx, ny, nyaw = float(xc[j, -1]), float(yc[j, -1]), float(wrap_angle(yaw_c[j, -1]))
             key = self._key(nx, ny, nyaw)
             if key in closed and closed[key] <= g2:
                 continue
             nodes.append((nx, ny, nyaw, g2, idx, prim, int(ds[j]), float(ks[j])))
-            h = self._heuristic(nx, ny, nyaw, gpose)
+            h = self._heuristic(nx, ny, nyaw, target)
             heapq.heappush(open_heap, (g2 + c.heuristic_weight * h, len(nodes) - 1))
+
+
+def reverse_primitives(prims: list[Primitive]) -> list[Primitive]:
+    """The same path driven backwards: pieces in reverse order, each in the opposite gear (same curvature)."""
+    return [Primitive(p.curvature, -p.direction, p.length) for p in reversed(prims)]
 
 
 def path_respects_radius(prims: list[Primitive], min_radius: float) -> bool:

@@ -1,0 +1,81 @@
+"""Speed of the renderer: median milliseconds per call of render_cameras (4 cameras), render_bev and render_top_view.
+
+Usage:
+    .venv/bin/python bench/bench_render.py [--size 128] [--calls 400] [--cv-threads N] [--scenario perpendicular]
+
+The scene is the perpendicular lot with about 40 parked cars (occupancy 0.68 of the 63 non-target slots), its four
+walls and 4 pedestrians; the ego drives through start poses drawn by ``sample_start`` (turned a little, so that the
+views vary). Runs in a few seconds; the timing loop is single-threaded Python (OpenCV's own threads as configured).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import cv2
+import numpy as np
+
+from gym_parking.layout import KIND_VEHICLE, LayoutOptions, make_scene, sample_start
+from gym_parking.render import SceneRenderer
+from gym_parking.vehicle import VehicleParams
+
+
+def median_ms(fn, args_list: list, calls: int) -> float:
+    """Median wall time of ``fn(*args)`` in ms, cycling through ``args_list``, after a short warm-up."""
+    for a in args_list[:5]:
+        fn(*a)
+    times = []
+    for i in range(calls):
+        a = args_list[i % len(args_list)]
+        t0 = time.perf_counter()
+        fn(*a)
+        times.append(time.perf_counter() - t0)
+    return 1e3 * statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default="perpendicular", choices=["perpendicular", "parallel"])
+    parser.add_argument("--size", type=int, default=128, help="camera image height and width, px")
+    parser.add_argument("--calls", type=int, default=400)
+    parser.add_argument(
+        "--cv-threads", type=int, default=None, help="cv2.setNumThreads (default: leave as is)"
+    )
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    if args.cv_threads is not None:
+        cv2.setNumThreads(args.cv_threads)
+    rng = np.random.default_rng(args.seed)
+    scene = make_scene(LayoutOptions(scenario=args.scenario, occupancy=(0.68, 0.68)), rng)
+    params = VehicleParams()
+    poses = []
+    for _ in range(40):
+        x, y, yaw = sample_start(scene, rng, params)
+        poses.append((x, y, yaw + float(rng.uniform(-0.5, 0.5))))
+    peds = [
+        np.array([[x + 4.0, y + 1.0], [x - 3.0, y - 1.5], [x + 1.0, y + 3.0], [x + 8.0, y]])
+        for x, y, _ in poses
+    ]
+    t0 = time.perf_counter()
+    r = SceneRenderer(scene, image_size=(args.size, args.size))
+    init_ms = 1e3 * (time.perf_counter() - t0)
+    cars = sum(b.kind == KIND_VEHICLE for b in scene.boxes)
+    print(
+        f"scene={args.scenario} parked_cars={cars} boxes={len(scene.boxes)} pedestrians=4 "
+        f"cameras={len(r.rig)}x{args.size}x{args.size} cv_threads={cv2.getNumThreads()} init_ms={init_ms:.1f}"
+    )
+    cases = list(zip(poses, peds, strict=True))
+    ms = median_ms(lambda p, q: r.render_cameras(p, q), cases, args.calls)
+    print(f"render_cameras (4 cams, no depth): {ms:.3f} ms median")
+    ms = median_ms(lambda p, q: r.render_cameras(p, q, depth=True), cases, args.calls)
+    print(f"render_cameras (4 cams, depth):    {ms:.3f} ms median")
+    ms = median_ms(lambda p, q: r.render_bev(p, q), cases, args.calls)
+    print(f"render_bev ({r.bev_spec.shape[0]}x{r.bev_spec.shape[1]}):            {ms:.3f} ms median")
+    ms = median_ms(lambda p, q: r.render_top_view(p, 0.1, q, size=512), cases, max(50, args.calls // 8))
+    print(f"render_top_view (512, 30 m window): {ms:.3f} ms median")
+
+
+if __name__ == "__main__":
+    main()

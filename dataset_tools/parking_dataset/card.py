@@ -1,0 +1,173 @@
+"""The dataset card (README.md): LeRobot's card template, filled with what this dataset is and how it was made."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from huggingface_hub import DatasetCard
+from lerobot.datasets.dataset_metadata import LeRobotDatasetMetadata
+from lerobot.datasets.utils import create_lerobot_dataset_card
+
+from gym_parking.action_bins import ActionBins
+
+from .metadata import DATASET_RELPATH, RIG_RELPATH
+
+TAGS = ["parking", "autonomous-driving", "parkformer", "gym_parking", "pedestrians", "imitation-learning"]
+LICENSE = "apache-2.0"
+PAPER = "ParkFormer: A Transformer-Based Parking Policy with Goal Embedding and Pedestrian-Aware Control (Fu et al.)"
+CITATION = """@misc{fu_parkformer,
+  title  = {ParkFormer: A Transformer-Based Parking Policy with Goal Embedding and Pedestrian-Aware Control},
+  author = {Fu, Jun and Tian, Bin and Chen, Haonan and Meng, Shi and Yao, Tingting},
+  note   = {https://github.com/little-snail-f/ParkFormer}
+}"""
+
+
+def _features_table(features: dict[str, dict]) -> str:
+    rows = ["| feature | dtype | shape | names |", "|---|---|---|---|"]
+    for key, ft in features.items():
+        names = ft.get("names")
+        names_s = ", ".join(map(str, names)) if isinstance(names, list) else ("" if names is None else str(names))
+        rows.append(f"| `{key}` | {ft['dtype']} | {tuple(ft['shape'])} | {names_s} |")
+    return "\n".join(rows)
+
+
+def _rig_table(rig: dict[str, Any]) -> str:
+    rows = ["| camera | position (m, ego) | yaw (deg) | pitch (deg) | FOV (deg) | fx = fy (px) |", "|---|---|---|---|---|---|"]
+    for cam in rig["cameras"]:
+        pos = ", ".join(f"{v:+.2f}" for v in cam["position_m"])
+        rows.append(
+            f"| {cam['name']} | ({pos}) | {cam['yaw_deg']:.0f} | {cam['pitch_deg']:.0f} | {cam['fov_deg']:.0f} "
+            f"| {cam['intrinsics'][0][0]:.2f} |"
+        )
+    return "\n".join(rows)
+
+
+def _bins_text(bins: ActionBins) -> str:
+    lines = []
+    for name, values in zip(("throttle_brake", "steer", "reverse"), bins.axis_values(), strict=True):
+        vals = ", ".join(f"{v:g}" for v in values)
+        lines.append(f"- `{name}`: {len(values)} values: {vals}")
+    return "\n".join(lines)
+
+
+def _expert_text(expert: dict[str, Any]) -> str:
+    lines = [
+        f"- attempts: {expert['attempts']}, kept: {expert['kept']} ({100 * expert['kept_rate']:.1f} %), "
+        f"successes among attempts: {100 * expert['success_rate']:.1f} %",
+        f"- terminations of all attempts: {expert['terminations']}",
+        f"- rejection reasons: {expert['rejection_reasons'] or 'none'}",
+    ]
+    kept = expert.get("kept_episodes")
+    if kept:
+        lines.append(
+            f"- kept episodes: position error mean {kept['position_error_m']['mean']:.3f} m "
+            f"(max {kept['position_error_m']['max']:.3f}), orientation error mean "
+            f"{kept['orientation_error_deg']['mean']:.3f} deg (max {kept['orientation_error_deg']['max']:.3f}), "
+            f"{kept['frames']['mean']:.1f} frames per episode ({kept['frames']['min']}-{kept['frames']['max']}), "
+            f"parking time {kept['parking_time_s']:.1f} s"
+        )
+    return "\n".join(lines)
+
+
+def card_description(root: Path, repo_id: str) -> str:
+    """The markdown body of the card's "Dataset Description" section."""
+    meta = LeRobotDatasetMetadata(repo_id, root=root)
+    info = json.loads((root / DATASET_RELPATH).read_text())
+    rig = json.loads((root / RIG_RELPATH).read_text())
+    bins = ActionBins.from_dataset_root(root)
+    settings = info["settings"]
+    quality = settings["quality"]
+    per_scenario = info["expert"].get("kept_per_scenario", {})
+    return f"""Expert demonstrations of **automated parking with moving pedestrians** in the `gym_parking` world (a pymunk 2D
+world rendered by four surround perspective cameras), recorded for re-creating
+ParkFormer (Fu et al., code: https://github.com/little-snail-f/ParkFormer) as a LeRobot plugin.
+{meta.total_episodes} episodes, {meta.total_frames} frames at {meta.fps} Hz; scenarios: {per_scenario}.
+Every episode was driven by the scripted expert (hybrid A* / Reeds-Shepp planner and a tracker that yields to
+pedestrians) and kept only when it succeeded with a final position error below {quality['max_position_error']} m and
+an orientation error below {quality['max_orientation_error_deg']} deg (the paper's filter); rejected seeds are
+listed in `meta/parking_episodes.json`.
+
+### Load it
+
+```python
+from lerobot.datasets.lerobot_dataset import LeRobotDataset
+ds = LeRobotDataset("{repo_id}", video_backend="pyav")
+```
+
+or train on it: `lerobot-train --dataset.repo_id={repo_id} --dataset.video_backend=pyav --policy.type=parkformer ...`.
+
+### Features
+
+{_features_table(meta.features)}
+
+`observation.state` = [speed m/s (signed), acceleration m/s^2, road-wheel steer rad, gear 0 forward / 1 reverse];
+`observation.goal` = target slot centre and heading (x, y, psi) in the ego frame; `observation.pedestrians` =
+per pedestrian slot, 10 past steps (oldest first) of ego-frame position, velocity, acceleration and a mask;
+`observation.pedestrians_future` = the next 10 positions in the ego frame of the current step and a mask (the target
+of the pedestrian-trajectory loss). `action` = [throttle_brake, steer, reverse], already snapped to the bins below.
+
+### Camera rig (recorded once in `meta/parking_rig.json`)
+
+Images {rig['image_size']['height']} x {rig['image_size']['width']}; ego frame x forward, y left, z up; camera frame
+OpenCV. Full 3x3 intrinsics and 4x4 camera -> ego extrinsics are in the JSON file.
+
+{_rig_table(rig)}
+
+BEV grid (for `observation.bev` when recorded): [{rig['bev']['x_min']}, {rig['bev']['x_max']}] m x
+[{rig['bev']['y_min']}, {rig['bev']['y_max']}] m at {rig['bev']['resolution_m']} m, classes {rig['bev']['classes']}.
+
+### Discrete actions (`meta/action_bins.json`)
+
+The expert's control is snapped to these values before it is executed and recorded, so tokenizing a recorded
+action and decoding it back is exact; `ActionBins.from_dataset_root(root)` rebuilds the tokenizer's bins.
+
+{_bins_text(bins)}
+
+### How it was made
+
+- generator: `{info['generator']}` version {info['generator_version']} (`parking-dataset record`), settings
+  fingerprint `{info['settings_fingerprint']}`; full settings in `meta/parking_dataset.json`
+- target slots: split `{info['slot_split']}` (E2E Parking's protocol: train on even slots, evaluate on odd ones)
+- pedestrians: up to {settings['max_pedestrians']} per episode; seeds: {info['seeds']['rule']}, base seed
+  {info['seeds']['base_seed']}
+
+### The expert's measured figures
+
+{_expert_text(info['expert'])}
+"""
+
+
+def make_card(root: Path, repo_id: str) -> DatasetCard:
+    """The card for the dataset at ``root`` (what ``push`` uploads, and what ``record`` writes as README.md)."""
+    meta = LeRobotDatasetMetadata(repo_id, root=root)
+    return create_lerobot_dataset_card(
+        tags=TAGS,
+        dataset_info=meta.info,
+        license=LICENSE,
+        repo_id=repo_id,
+        dataset_description=card_description(root, repo_id),
+        paper=PAPER,
+        url="https://github.com/little-snail-f/ParkFormer",
+        citation_bibtex=CITATION,
+    )
+
+
+def card_kwargs(root: Path, repo_id: str) -> dict[str, Any]:
+    """Keyword arguments for ``LeRobotDataset.push_to_hub`` that reproduce :func:`make_card` on the Hub."""
+    return {
+        "tags": TAGS,
+        "license": LICENSE,
+        "dataset_description": card_description(root, repo_id),
+        "paper": PAPER,
+        "url": "https://github.com/little-snail-f/ParkFormer",
+        "citation_bibtex": CITATION,
+    }
+
+
+def write_card(root: Path, repo_id: str) -> Path:
+    """Write README.md into the dataset root."""
+    path = root / "README.md"
+    make_card(root, repo_id).save(path)
+    return path

@@ -1,0 +1,151 @@
+"""What a recording is made of: its settings, the quality filter, and the deterministic episode -> seed plan.
+
+Everything that decides the content of the dataset lives in :class:`RecordSettings`; its :meth:`fingerprint` is kept
+in the shard manifest so that an interrupted run only resumes with the very settings it was started with.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from importlib import metadata
+from typing import Any
+
+from gym_parking.features import IMAGE_SIZE, MAX_PEDESTRIANS
+
+DEFAULT_REPO_ID = "lerobot_parkformer/parking_expert"
+SCENARIOS: tuple[str, ...] = ("perpendicular", "parallel")
+PAPER_EPISODES = 272
+"""The paper's dataset size (both scenarios together)."""
+FPS = 10
+"""Control (and recording) rate, Hz."""
+ROBOT_TYPE = "gym_parking_car"
+RETRY_SEED_STRIDE = 1_000_000
+"""Attempt ``a`` of episode slot ``i`` uses seed ``base_seed + i + a * RETRY_SEED_STRIDE``: a rejected seed is
+replaced by a fresh one that no other slot uses, independent of the number of workers and of interruptions."""
+FORMAT_VERSION = 1
+"""Version of the layout of our extra metadata files (meta/parking_*.json)."""
+
+
+def generator_version() -> str:
+    """Version string of the code that generated a dataset (the distribution's version)."""
+    try:
+        return metadata.version("lerobot_policy_parkformer")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+@dataclass(frozen=True)
+class QualityFilter:
+    """The paper's filter: keep an episode only when it succeeded with a small final error."""
+
+    max_position_error: float = 0.5
+    """Largest final centre distance to the slot, m (strictly below is kept)."""
+    max_orientation_error_deg: float = 0.5
+    """Largest final heading error, degrees (strictly below is kept)."""
+    require_success: bool = True
+    """Keep only episodes that ended with the env's success (stopped in the slot for the hold time)."""
+
+    def rejection_reason(self, termination: str | None, position_error: float, orientation_error: float) -> str | None:
+        """Why an episode with this outcome is rejected, or None when it is kept."""
+        if self.require_success and termination != "success":
+            return f"termination={termination or 'none'}"
+        if not position_error < self.max_position_error:
+            return f"position_error={position_error:.3f}m>={self.max_position_error}m"
+        if not orientation_error < self.max_orientation_error_deg:
+            return f"orientation_error={orientation_error:.3f}deg>={self.max_orientation_error_deg}deg"
+        return None
+
+
+@dataclass(frozen=True)
+class RecordSettings:
+    """Everything that determines the recorded content (not where it is written or how many workers write it)."""
+
+    episodes: int = PAPER_EPISODES
+    scenarios: tuple[str, ...] = SCENARIOS
+    seed: int = 0
+    image_size: tuple[int, int] = IMAGE_SIZE
+    max_pedestrians: int = MAX_PEDESTRIANS
+    slot_split: str = "train"
+    """Target slots the expert parks in: E2E Parking's even slots (``train``); the odd ones stay for evaluation."""
+    depth: bool = False
+    bev: bool = False
+    max_steps: int | None = None
+    """Cut episodes after this many steps (None: the env's own 30 s timeout)."""
+    max_attempts: int = 50
+    """Seeds tried per episode slot before the run gives up on the quality filter."""
+    quality: QualityFilter = field(default_factory=QualityFilter)
+    driver: str = "expert"
+    """Name of the driver (``expert`` for the real command; tests use their own scripted drivers)."""
+
+    def __post_init__(self) -> None:
+        if self.episodes < 1:
+            raise ValueError(f"episodes must be >= 1, got {self.episodes}")
+        if not self.scenarios or len(set(self.scenarios)) != len(self.scenarios):
+            raise ValueError(f"scenarios must be a non-empty list without repeats, got {self.scenarios}")
+        for s in self.scenarios:
+            if s not in SCENARIOS:
+                raise ValueError(f"Unknown scenario {s!r}; expected one of {SCENARIOS}")
+        h, w = self.image_size
+        if h <= 0 or w <= 0:
+            raise ValueError(f"image_size must be positive, got {self.image_size}")
+        if self.max_attempts < 1:
+            raise ValueError(f"max_attempts must be >= 1, got {self.max_attempts}")
+        if self.max_steps is not None and self.max_steps < 2:
+            raise ValueError(f"max_steps must be >= 2 (LeRobot needs 2 frames for stats), got {self.max_steps}")
+
+    def episodes_per_scenario(self) -> dict[str, int]:
+        """The total split as evenly as possible across scenarios (earlier scenarios get the remainder)."""
+        n, k = divmod(self.episodes, len(self.scenarios))
+        return {s: n + (1 if i < k else 0) for i, s in enumerate(self.scenarios)}
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able form (tuples become lists)."""
+        return json.loads(json.dumps(asdict(self)))
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> RecordSettings:
+        """Inverse of :meth:`to_dict`."""
+        data = dict(data)
+        data["scenarios"] = tuple(data["scenarios"])
+        data["image_size"] = tuple(data["image_size"])
+        data["quality"] = QualityFilter(**data["quality"])
+        return cls(**data)
+
+    def fingerprint(self) -> str:
+        """Short stable hash of the settings."""
+        blob = json.dumps(self.to_dict(), sort_keys=True).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class EpisodeSlot:
+    """One episode of the dataset to be: its final position, scenario and first seed."""
+
+    index: int
+    """Episode index in the final dataset."""
+    scenario: str
+
+    def seed(self, base_seed: int, attempt: int) -> int:
+        """Seed of attempt ``attempt`` (0 = first try) of this slot."""
+        return base_seed + self.index + attempt * RETRY_SEED_STRIDE
+
+
+def plan_slots(settings: RecordSettings) -> list[EpisodeSlot]:
+    """All episode slots in dataset order: the scenarios one after the other."""
+    slots: list[EpisodeSlot] = []
+    for scenario, n in settings.episodes_per_scenario().items():
+        slots.extend(EpisodeSlot(len(slots) + i, scenario) for i in range(n))
+    return slots
+
+
+def default_segment_episodes(episodes: int, workers: int) -> int:
+    """Episodes per segment: about 4 segments per worker, at most 16 episodes each.
+
+    A segment is the unit of resume (an interrupted run loses at most the segments being written) and of merging
+    (LeRobot's aggregation costs about a second per source dataset), so it trades lost work against merge time.
+    """
+    per_worker = math.ceil(episodes / max(1, workers))
+    return max(1, min(16, math.ceil(per_worker / 4)))

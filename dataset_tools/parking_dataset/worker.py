@@ -1,0 +1,156 @@
+"""Record one segment: drive its episode slots, keep the episodes that pass the quality filter, and write them with
+LeRobot's own writer (``LeRobotDataset.create`` / ``add_frame`` / ``save_episode`` / ``finalize``).
+
+Runs in a worker process (or in the main process with ``--workers 0``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from collections import Counter
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+from gym_parking.env import TASK_DESCRIPTIONS, ParkingEnv
+from gym_parking.features import BEV_GT_SPEC, lerobot_dataset_features
+
+from .drivers import make_driver
+from .episode import Driver, make_env, rollout
+from .settings import FPS, ROBOT_TYPE, RecordSettings
+from .shards import PROGRESS, SEGMENT_RECORD, Segment, write_json_atomic
+
+_progress_queue = None
+
+
+def init_worker(queue: Any) -> None:
+    """Process-pool initializer: remember where to report progress; keep each worker on one core."""
+    global _progress_queue
+    _progress_queue = queue
+    # Two workers on two cores: nested thread pools (OpenCV in the renderer, torch) only add contention.
+    import cv2
+    import torch
+
+    cv2.setNumThreads(1)
+    torch.set_num_threads(1)
+
+
+def dataset_features(settings: RecordSettings) -> dict[str, dict]:
+    """The LeRobot features of a recording with these settings (from the shared feature contract)."""
+    return lerobot_dataset_features(
+        tuple(settings.image_size),
+        use_videos=True,
+        bev_shape=BEV_GT_SPEC.shape if settings.bev else None,
+        depth=settings.depth,
+        pedestrians_future=True,
+    )
+
+
+@dataclass(frozen=True)
+class SegmentJob:
+    """Everything a worker needs to record one segment."""
+
+    segment: Segment
+    settings: RecordSettings
+    partial_dir: Path
+    final_dir: Path
+    repo_id: str
+
+
+def _reason_kind(reason: str) -> str:
+    """``termination=collision`` stays as it is; numeric reasons keep only their name."""
+    return reason if reason.startswith("termination") else reason.split("=")[0]
+
+
+def _report(kind: str, **data: Any) -> None:
+    if _progress_queue is not None:
+        _progress_queue.put((kind, data))
+
+
+def record_segment(job: SegmentJob) -> dict[str, Any]:
+    """Record a segment into ``job.partial_dir``, finalize it and rename it to ``job.final_dir``.
+
+    Returns:
+        The segment record (also written to ``<final_dir>/parking_segment.json``): kept episodes with their seeds and
+        outcomes, the rejected seeds with the reason, frame count and timings.
+
+    Raises:
+        RuntimeError: a slot found no episode that passes the quality filter within ``max_attempts`` seeds.
+    """
+    settings = job.settings
+    started = time.perf_counter()
+    if job.partial_dir.exists():
+        shutil.rmtree(job.partial_dir)
+    job.partial_dir.parent.mkdir(parents=True, exist_ok=True)
+    dataset = LeRobotDataset.create(
+        repo_id=f"{job.repo_id}-{job.segment.name}",
+        fps=FPS,
+        features=dataset_features(settings),
+        root=job.partial_dir,
+        robot_type=ROBOT_TYPE,
+        use_videos=True,
+        video_backend="pyav",
+        # One encoder thread: the workers already occupy every core.
+        encoder_threads=1,
+    )
+    driver: Driver = make_driver(settings.driver)
+    envs: dict[str, ParkingEnv] = {}
+    kept: list[dict[str, Any]] = []
+    rejected: list[dict[str, Any]] = []
+    frames_total = 0
+    sim_s = 0.0
+    write_s = 0.0
+    for slot in job.segment.slots:
+        env = envs.get(slot.scenario) or envs.setdefault(slot.scenario, make_env(slot.scenario, settings))
+        for attempt in range(settings.max_attempts):
+            seed = slot.seed(settings.seed, attempt)
+            t0 = time.perf_counter()
+            recording = rollout(env, driver, seed, settings)
+            sim_s += time.perf_counter() - t0
+            outcome = recording.outcome
+            reason = settings.quality.rejection_reason(
+                outcome.termination, outcome.position_error, outcome.orientation_error
+            )
+            if reason is not None:
+                rejected.append({"episode_index": slot.index, "attempt": attempt, "reason": reason, **outcome.to_dict()})
+                _report("rejected", episode_index=slot.index, seed=seed, reason=reason)
+                continue
+            t0 = time.perf_counter()
+            task = TASK_DESCRIPTIONS[slot.scenario]
+            for frame in recording.frames:
+                dataset.add_frame({**frame, "task": task})
+            # Workers already run in parallel; LeRobot's per-episode encoder process pool would only compete.
+            dataset.save_episode(parallel_encoding=False)
+            write_s += time.perf_counter() - t0
+            frames_total += outcome.steps
+            kept.append({"episode_index": slot.index, "attempt": attempt, **outcome.to_dict()})
+            # Written only once save_episode has returned: what this segment holds so far.
+            write_json_atomic(job.partial_dir / PROGRESS, {"segment": job.segment.index, "episodes": kept})
+            _report("episode", episode_index=slot.index, frames=outcome.steps)
+            break
+        else:
+            counts = Counter(_reason_kind(r["reason"]) for r in rejected if r["episode_index"] == slot.index)
+            raise RuntimeError(
+                f"Episode {slot.index} ({slot.scenario}): none of {settings.max_attempts} seeds passed the quality "
+                f"filter ({settings.quality}); rejections: {dict(counts)}"
+            )
+    t0 = time.perf_counter()
+    dataset.finalize()
+    write_s += time.perf_counter() - t0
+    (job.partial_dir / PROGRESS).unlink(missing_ok=True)
+    record = {
+        "segment": job.segment.index,
+        "episodes": kept,
+        "rejected": rejected,
+        "frames": frames_total,
+        "timing_s": {"simulate": sim_s, "write": write_s, "total": time.perf_counter() - started},
+        "pid": os.getpid(),
+    }
+    write_json_atomic(job.partial_dir / SEGMENT_RECORD, record)
+    # The commit point: a complete segment appears under its final name in one rename.
+    os.replace(job.partial_dir, job.final_dir)
+    return record

@@ -1,0 +1,327 @@
+"""Path tracking and pedestrian yielding for the expert.
+
+``PathTracker`` follows a planned rear-axle path gear segment by gear segment:
+- steering: curvature feed-forward from the path (looked up slightly ahead, because the wheel turns at a limited
+  rate) plus a linear feedback on the lateral and heading errors of the rear axle, written in travelled distance
+  so the same gains work forward and in reverse (``kappa = kappa_path - b e - a d e_theta``, d = +/-1 the gear;
+  this makes e'' + a e' + b e = 0 along the path, critically damped for a = 2 / L, b = 1 / L^2);
+- speed: a profile that brakes to a stop at every cusp and at the goal, slows down where the path's curvature
+  jumps (so the rate-limited wheel keeps up), and a proportional accelerator/brake law on top;
+- at every segment start the car stands still, engages the gear and turns the wheel to the segment's first
+  curvature before it moves, so each gear segment starts exactly on its arc.
+
+``PedestrianGuard`` predicts each observed pedestrian ahead at constant velocity (its current velocity and, for a
+pedestrian that has just stopped, the velocity it last walked at) and tells the tracker to brake when one would come
+near the car's swept path over the next few metres.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..pedestrians import PEDESTRIAN_RADIUS
+from ..vehicle import VehicleParams, wrap_angle
+from .geometry import SampledPath, box_sdf
+
+
+@dataclass(frozen=True)
+class TrackerConfig:
+    """Gains and limits of the tracker (SI units)."""
+
+    speed_forward: float = 2.0
+    speed_reverse: float = 1.5
+    decel: float = 1.0
+    """Planned deceleration towards stops, m/s^2 (the car can do 5)."""
+    creep_speed: float = 0.3
+    """Slowest speed of the profile before a stop, m/s."""
+    stop_tolerance: float = 0.02
+    """A segment is done when less than this distance remains, m."""
+    speed_gain: float = 2.5
+    """Accelerator/brake: commanded acceleration per m/s of speed error, 1/s."""
+    convergence_length: float = 1.6
+    """L of the lateral feedback, m: errors decay over about this distance of travel."""
+    damping: float = 1.0
+    steer_lookahead_time: float = 0.2
+    """Curvature feed-forward is read this far ahead (times the speed), s: the wheel lags the command."""
+    transition_distance: float = 0.25
+    """Where the path's curvature jumps, slow down so the wheel turns within about this distance, m."""
+    align_tolerance: float = math.radians(1.5)
+    """At a segment start, turn the wheel to within this of its target before moving, rad."""
+    deviation_limit: float = 0.35
+    """Lateral error that aborts the segment for a re-plan, m."""
+    heading_deviation_limit: float = math.radians(12.0)
+
+
+def gear_segments(path: SampledPath) -> list[tuple[int, int]]:
+    """(first, last) sample indices of each constant-gear stretch; neighbours share the cusp sample."""
+    d = path.direction
+    cuts = [0] + [i for i in range(1, len(d) - 1) if d[i] != d[i - 1]] + [len(d) - 1]
+    return [(cuts[k], cuts[k + 1]) for k in range(len(cuts) - 1) if cuts[k + 1] > cuts[k]] or [(0, len(d) - 1)]
+
+
+def speed_profile(
+    s: np.ndarray, curvature: np.ndarray, v_max: float, params: VehicleParams, cfg: TrackerConfig
+) -> np.ndarray:
+    """Reference speed (>= 0) at each sample of one gear segment; 0 at its end.
+
+    The wheel needs ``dk_steer / max_steer_rate`` seconds to follow a curvature jump; capping the speed near the
+    jump keeps the distance covered meanwhile below ``transition_distance``. The backward pass makes every cap
+    reachable with ``decel``.
+    """
+    n = len(s)
+    cap = np.full(n, v_max)
+    steer = np.arctan(params.wheelbase * curvature)
+    jumps = np.nonzero(np.abs(np.diff(steer)) > 1e-3)[0]
+    for j in jumps:
+        dt = abs(steer[j + 1] - steer[j]) / params.max_steer_rate
+        v_j = max(cfg.creep_speed, cfg.transition_distance / dt)
+        near = np.abs(s - s[j + 1]) < cfg.transition_distance + 0.2
+        cap[near] = np.minimum(cap[near], v_j)
+    v = cap.copy()
+    v[-1] = 0.0
+    ds = np.diff(s)
+    for i in range(n - 2, -1, -1):
+        v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2.0 * cfg.decel * ds[i]))
+    # Creep until the very end: a profile that reaches 0 early would stall the car short of its stop.
+    rem = s[-1] - s
+    v = np.where(rem > cfg.stop_tolerance, np.maximum(v, np.minimum(cfg.creep_speed, cap)), 0.0)
+    return v
+
+
+def pedal_for(accel: float, params: VehicleParams) -> float:
+    """Signed pedal (throttle > 0, brake < 0) that produces ``accel`` along the motion (>0 speeds up)."""
+    if accel >= 0.0:
+        return float(min(1.0, accel / params.max_accel))
+    return float(max(-1.0, accel / params.max_brake))
+
+
+@dataclass
+class TrackerOutput:
+    """One control decision of the tracker."""
+
+    pedal: float
+    steer: float
+    reverse: bool
+    done: bool
+    """The whole path is driven and the car is stopped at its end."""
+    replan: bool
+    """The car strayed from the path: stop and plan again."""
+
+
+class PathTracker:
+    """Stateful follower of one ``SampledPath`` (rear-axle poses)."""
+
+    def __init__(self, path: SampledPath, params: VehicleParams, config: TrackerConfig | None = None) -> None:
+        self.path = path
+        self.params = params
+        self.cfg = config or TrackerConfig()
+        self.segments = gear_segments(path)
+        self.seg = 0
+        self.idx = 0
+        self.moving = False
+        """True once the current segment's start alignment is done."""
+        self.profiles = []
+        for a, b in self.segments:
+            d = int(path.direction[a])
+            vmax = self.cfg.speed_forward if d > 0 else self.cfg.speed_reverse
+            self.profiles.append(speed_profile(path.s[a : b + 1], path.curvature[a : b + 1], vmax, params, self.cfg))
+        self.finished = False
+
+    # ------------------------------------------------------------------ queries
+    @property
+    def direction(self) -> int:
+        a, _ = self.segments[min(self.seg, len(self.segments) - 1)]
+        return int(self.path.direction[a])
+
+    def remaining_in_segment(self) -> float:
+        _, b = self.segments[min(self.seg, len(self.segments) - 1)]
+        return float(self.path.s[b] - self.path.s[self.idx])
+
+    def lookahead_indices(self, distance: float) -> np.ndarray:
+        """Sample indices from the current one to ``distance`` metres ahead along the path (across cusps)."""
+        s = self.path.s
+        end = int(np.searchsorted(s, s[self.idx] + distance, side="right"))
+        return np.arange(self.idx, max(self.idx + 1, min(end, len(s))))
+
+    def _nearest(self, x: float, y: float) -> int:
+        """Index of the nearest sample of the current segment, searched near the last one (paths cross
+        themselves at cusps, so a global search could jump segments)."""
+        a, b = self.segments[self.seg]
+        lo = max(a, self.idx - 10)
+        hi = min(b, self.idx + 60)
+        px, py = self.path.x[lo : hi + 1], self.path.y[lo : hi + 1]
+        k = int(np.argmin((px - x) ** 2 + (py - y) ** 2))
+        return lo + k
+
+    # ------------------------------------------------------------------ control
+    def step(self, rear: tuple[float, float, float], speed: float, steer: float, gear: int) -> TrackerOutput:
+        """Controls for the current rear-axle pose, signed speed, road-wheel angle (rad) and gear (0/1)."""
+        p, cfg, path = self.params, self.cfg, self.path
+        if self.finished:
+            return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, True, False)
+        a, b = self.segments[self.seg]
+        d = int(path.direction[a])
+        want_reverse = d < 0
+        x, y, yaw = rear
+        self.idx = max(self.idx, a)
+        self.idx = self._nearest(x, y)
+        i = self.idx
+        # Errors of the rear axle against the path point (path heading = car heading along the path).
+        px, py, pyaw = path.x[i], path.y[i], path.yaw[i]
+        e = -(x - px) * math.sin(pyaw) + (y - py) * math.cos(pyaw)
+        e_th = float(wrap_angle(yaw - pyaw))
+        if abs(e) > cfg.deviation_limit or abs(e_th) > cfg.heading_deviation_limit:
+            return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, False, True)
+
+        # Steering: feed-forward curvature a little ahead, plus feedback.
+        s = path.s
+        look = s[i] + max(abs(speed), 0.05) * cfg.steer_lookahead_time
+        j = min(b - 1, max(i, int(np.searchsorted(s, look, side="left")))) if b > a else a
+        k_ff = float(path.curvature[j])
+        L = cfg.convergence_length
+        k_cmd = k_ff - e / L**2 - 2.0 * cfg.damping / L * d * e_th
+        k_max = math.tan(p.max_steer) / p.wheelbase
+        k_cmd = float(np.clip(k_cmd, -k_max, k_max))
+        steer_cmd = math.atan(p.wheelbase * k_cmd) / p.max_steer
+
+        rem = float(s[b] - s[i])
+        # Projected remaining distance: the nearest sample is up to half a step behind the car.
+        along = (x - px) * math.cos(pyaw) + (y - py) * math.sin(pyaw)
+        rem -= d * along
+        standing = abs(speed) < p.standstill_speed
+        if not self.moving:
+            # Segment start: engage the gear and pre-steer at a standstill.
+            k0 = float(path.curvature[a])
+            target = math.atan(p.wheelbase * k0)
+            if standing and (gear == 1) == want_reverse and abs(steer - target) < cfg.align_tolerance:
+                self.moving = True
+            else:
+                return TrackerOutput(-1.0, target / p.max_steer, want_reverse, False, False)
+
+        if rem <= cfg.stop_tolerance or (i >= b and rem <= 0.1):
+            # End of the gear segment: brake to a stop, then move on.
+            if standing:
+                if self.seg + 1 < len(self.segments):
+                    self.seg += 1
+                    self.idx = self.segments[self.seg][0]
+                    self.moving = False
+                    nk = float(path.curvature[self.idx])
+                    return TrackerOutput(-1.0, math.atan(p.wheelbase * nk) / p.max_steer, want_reverse, False, False)
+                self.finished = True
+                return TrackerOutput(-1.0, steer / p.max_steer, want_reverse, True, False)
+            return TrackerOutput(-1.0, steer_cmd, want_reverse, False, False)
+
+        prof = self.profiles[self.seg]
+        v_ref = float(prof[i - a])
+        # Never command more than lets the car stop at the end with the hard brake (one control period of lag).
+        v_ref = min(v_ref, math.sqrt(max(0.0, 2.0 * 0.6 * p.max_brake * max(rem - 0.02, 0.0))))
+        v_ref = max(v_ref, min(cfg.creep_speed, 0.15)) if rem > cfg.stop_tolerance else 0.0
+        v_now = speed * d  # speed along the wanted direction
+        accel = cfg.speed_gain * (v_ref - v_now)
+        # Stop exactly: brake hard once the car would otherwise overshoot within the next control period.
+        if v_now > 0 and rem < v_now * 0.1 + v_now**2 / (2 * p.max_brake):
+            accel = -p.max_brake
+        return TrackerOutput(pedal_for(accel, p), steer_cmd, want_reverse, False, False)
+
+
+# ---------------------------------------------------------------------- pedestrians
+@dataclass(frozen=True)
+class YieldConfig:
+    """Pedestrian yielding: when to stop for a pedestrian and when to go again."""
+
+    horizon: float = 3.0
+    """Prediction horizon, s."""
+    dt: float = 0.25
+    """Prediction step, s."""
+    lookahead: float = 3.5
+    """Length of the swept path ahead that must stay clear, m (across cusps)."""
+    margin: float = 0.55
+    """Clearance kept between a predicted pedestrian disc and the car's outline, m."""
+    moving_speed: float = 0.2
+    """A pedestrian slower than this counts as standing; its last faster velocity is also predicted, m/s."""
+    clear_steps: int = 3
+    """Go again only after this many clear control steps in a row."""
+
+
+def pedestrians_world(obs_peds: np.ndarray, ego: tuple[float, float, float]) -> list[tuple[np.ndarray, list[np.ndarray]]]:
+    """Current world position and candidate world velocities of each observed pedestrian.
+
+    ``obs_peds`` is the env's (K, H, 7) ego-frame history [pos(2), vel(2), acc(2), mask]. Candidate velocities:
+    the current one, and for a pedestrian that stands now, the last one it walked with (a walker waiting for the
+    car resumes at that velocity as soon as the car moves).
+    """
+    x, y, yaw = ego
+    c, s = math.cos(yaw), math.sin(yaw)
+    rot = np.array([[c, -s], [s, c]])  # ego -> world
+    out = []
+    for k in range(obs_peds.shape[0]):
+        hist = obs_peds[k]
+        if hist[-1, 6] < 0.5:
+            continue
+        pos = rot @ hist[-1, 0:2].astype(np.float64) + np.array([x, y])
+        vels_ego = hist[:, 2:4].astype(np.float64)
+        valid = hist[:, 6] > 0.5
+        v_now = rot @ vels_ego[-1]
+        cands = [v_now]
+        n_valid = int(valid[::-1].cumprod().sum())
+        if n_valid < 2:
+            # Just appeared: velocity unknown. Assume it may walk at 1.6 m/s straight at the car.
+            cands.append(None)
+        elif np.linalg.norm(v_now) < 0.2:
+            for h in range(len(hist) - 2, len(hist) - 1 - n_valid, -1):
+                v = rot @ vels_ego[h]
+                if np.linalg.norm(v) >= 0.2:
+                    cands.append(v)
+                    break
+        out.append((pos, cands))
+    return out
+
+
+class PedestrianGuard:
+    """Decides each step whether the car must hold for a pedestrian."""
+
+    def __init__(self, params: VehicleParams, config: YieldConfig | None = None) -> None:
+        self.params = params
+        self.cfg = config or YieldConfig()
+        self.clear_count = self.cfg.clear_steps
+        self.rear = -(params.length / 2.0 - params.rear_axle_offset)
+        self.front = self.rear + params.length
+        self.half_width = params.width / 2.0
+        self.times = np.arange(0.0, self.cfg.horizon + 1e-9, self.cfg.dt)
+
+    def reset(self) -> None:
+        self.clear_count = self.cfg.clear_steps
+
+    def hazard(self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray) -> bool:
+        """Whether a pedestrian may come within the margin of the car at any of the rear-axle poses ``swept``
+        (the current pose first, then the path ahead) within the horizon."""
+        peds = pedestrians_world(obs_peds, ego_centre)
+        if not peds:
+            return False
+        pts = []
+        thresholds = []
+        base = PEDESTRIAN_RADIUS + self.cfg.margin
+        for pos, cands in peds:
+            for v in cands:
+                if v is None:
+                    # Unknown heading: a disc that grows for one control step covers every direction.
+                    pts.append(pos[None, :])
+                    thresholds.append(np.array([base + 1.6 * 0.3]))
+                    continue
+                pts.append(pos[None, :] + self.times[:, None] * v[None, :])
+                thresholds.append(np.full(len(self.times), base))
+        pts_a = np.concatenate(pts)
+        thr = np.concatenate(thresholds)
+        d = box_sdf(pts_a, swept, self.rear, self.front, self.half_width)
+        return bool((d < thr[None, :]).any())
+
+    def must_hold(self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray) -> bool:
+        """``hazard`` with hysteresis: once holding, stay until ``clear_steps`` clear steps in a row."""
+        if self.hazard(obs_peds, ego_centre, swept):
+            self.clear_count = 0
+            return True
+        self.clear_count += 1
+        return self.clear_count < self.cfg.clear_steps

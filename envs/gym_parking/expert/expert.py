@@ -1,0 +1,292 @@
+"""The scripted expert driver: plan once per episode, track the path, yield to pedestrians, correct at the end.
+
+Usage::
+
+    env = gym.make("gym_parking/Perpendicular-v0", use_cameras=False, render_mode=None)
+    expert = ParkingExpert()
+    obs, info = env.reset(seed=0)
+    expert.reset(env)                    # plans for this episode (reads the scene and the start pose)
+    while True:
+        obs, reward, terminated, truncated, info = env.step(expert.act(obs))
+        if terminated or truncated:
+            break
+
+``act`` only reads the observation (ego pose from the ``goal`` entry and the known slot, speed/steer/gear from
+``agent_pos``, pedestrians from ``pedestrians``); the static scene is read once at ``reset``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from ..env import ParkingEnv
+from ..vehicle import VehicleParams, wrap_angle
+from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig
+from .geometry import ClearanceMap, centre_to_rear
+from .planner import GoalSpec, Planner, PlannerConfig, PlanResult
+
+
+class Snapper(Protocol):
+    """Anything that rounds an action onto the dataset's action bins (``gym_parking.action_bins.ActionBins``)."""
+
+    def snap(self, action: np.ndarray) -> np.ndarray: ...
+
+
+PERPENDICULAR_PLANNER = PlannerConfig(turn_radius=4.7, margin=0.2)
+PARALLEL_PLANNER = PlannerConfig(turn_radius=4.6, margin=0.15, soft_clearance=0.4)
+
+
+@dataclass(frozen=True)
+class ExpertConfig:
+    """Everything tunable about the expert."""
+
+    perpendicular: PlannerConfig = PERPENDICULAR_PLANNER
+    parallel: PlannerConfig = PARALLEL_PLANNER
+    perpendicular_runways: tuple[float, ...] = (-3.0, -2.2, -1.5)
+    """Final straight reversed into a perpendicular slot (reverse-in parking), m."""
+    parallel_runways: tuple[float, ...] = (1.5, 0.8, 0.0)
+    """Final straight into a parallel slot: forward after reversing in deeper, or none, m."""
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+    yielding: YieldConfig = field(default_factory=YieldConfig)
+    region_margin: float = 9.0
+    """The planner's map spans the start and the goal plus this much, m."""
+    correct_position: float = 0.3
+    """After the path, re-plan a correction if the centre is further than this from the slot centre, m ..."""
+    correct_heading_deg: float = 0.35
+    """... or the heading is off by more than this, deg."""
+    max_replans: int = 4
+
+
+def ego_pose_from_obs(obs: dict[str, Any], slot_x: float, slot_y: float, slot_yaw: float) -> tuple[float, float, float]:
+    """Body-centre world pose of the ego from the observation's ``goal`` (slot centre and heading, ego frame)."""
+    gx, gy, gpsi = (float(v) for v in obs["goal"])
+    yaw = float(wrap_angle(slot_yaw - gpsi))
+    c, s = math.cos(yaw), math.sin(yaw)
+    return slot_x - (c * gx - s * gy), slot_y - (s * gx + c * gy), yaw
+
+
+class ParkingExpert:
+    """Scripted driver for ``ParkingEnv``: Reeds-Shepp / hybrid A* planning, path tracking, pedestrian yielding."""
+
+    def __init__(self, config: ExpertConfig | None = None, snap: Snapper | None = None) -> None:
+        self.config = config or ExpertConfig()
+        self.snap = snap
+        self.env: ParkingEnv | None = None
+        self.plan_time = 0.0
+        self.act_time = 0.0
+        self.steps = 0
+        self.replans = 0
+        self.holds = 0
+        self.failed_plan = False
+
+    # ------------------------------------------------------------------ episode setup
+    def reset(self, env: Any) -> None:
+        """Plan for the env's current episode (call right after ``env.reset``); ``env`` may be wrapped."""
+        u = env.unwrapped if hasattr(env, "unwrapped") else env
+        if not isinstance(u, ParkingEnv) or u.scene is None:
+            raise TypeError("ParkingExpert.reset needs a ParkingEnv (or a wrapper of one) after env.reset().")
+        self.env = u
+        self.params: VehicleParams = u.params
+        scene = u.scene
+        t = scene.target
+        self.slot = (t.x, t.y, t.yaw)
+        self.scenario = scene.scenario
+        cfg = self.config
+        if self.scenario == "perpendicular":
+            goal_yaw, self.planner_config, runways = t.yaw, cfg.perpendicular, cfg.perpendicular_runways
+        else:
+            goal_yaw, self.planner_config, runways = t.yaw, cfg.parallel, cfg.parallel_runways
+        self.goal_centre = (t.x, t.y, goal_yaw)
+        self.goal = GoalSpec(centre_to_rear(t.x, t.y, goal_yaw, self.params.rear_axle_offset), runways)
+        e = u.ego
+        m = cfg.region_margin
+        region = (min(e.x, t.x) - m, min(e.y, t.y) - m, max(e.x, t.x) + m, max(e.y, t.y) + m)
+        t0 = time.perf_counter()
+        self.cmap = ClearanceMap(scene, region=region)
+        self.planner = Planner(self.cmap, self.params, self.planner_config)
+        self.guard = PedestrianGuard(self.params, cfg.yielding)
+        self.plan_time = 0.0
+        self.act_time = 0.0
+        self.steps = 0
+        self.replans = 0
+        self.holds = 0
+        self.failed_plan = False
+        self.tracker: PathTracker | None = None
+        self.last_plan: PlanResult | None = None
+        self._plan_from(centre_to_rear(e.x, e.y, e.yaw, self.params.rear_axle_offset))
+        # Planning time of the episode includes building the clearance map.
+        self.plan_time = time.perf_counter() - t0
+
+    def _plan_from(self, rear: tuple[float, float, float]) -> bool:
+        t0 = time.perf_counter()
+        res = self.planner.plan(rear, self.goal)
+        if res.path is None:
+            # Tight spot (usually after drifting): allow the car closer to obstacles and search longer.
+            relaxed = Planner(
+                self.cmap,
+                self.params,
+                PlannerConfig(
+                    **{
+                        **self.planner_config.__dict__,
+                        "margin": max(0.08, self.planner_config.margin - 0.07),
+                        "time_limit": 2.0 * self.planner_config.time_limit,
+                        "max_expansions": 3 * self.planner_config.max_expansions,
+                    }
+                ),
+            )
+            res = relaxed.plan(rear, self.goal)
+        self.plan_time += time.perf_counter() - t0
+        self.last_plan = res
+        if res.path is None:
+            self.failed_plan = True
+            self.tracker = None
+            return False
+        self.tracker = PathTracker(res.path, self.params, self.config.tracker)
+        return True
+
+    # ------------------------------------------------------------------ acting
+    def act(self, obs: dict[str, Any]) -> np.ndarray:
+        """The action (3,) float32 [throttle_brake, steer, reverse] for this observation (snapped if configured)."""
+        t0 = time.perf_counter()
+        a = self._act(obs)
+        if self.snap is not None:
+            a = np.asarray(self.snap.snap(a), dtype=np.float32)
+        self.act_time += time.perf_counter() - t0
+        self.steps += 1
+        return a
+
+    def _act(self, obs: dict[str, Any]) -> np.ndarray:
+        p = self.params
+        speed, _, steer, gear_f = (float(v) for v in obs["agent_pos"])
+        gear = int(round(gear_f))
+        centre = ego_pose_from_obs(obs, *self.slot)
+        rear = centre_to_rear(*centre, p.rear_axle_offset)
+        tr = self.tracker
+        if tr is None:
+            return np.array([-1.0, steer / p.max_steer, float(gear)], dtype=np.float32)
+        out = tr.step(rear, speed, steer, gear)
+        if out.replan and abs(speed) < p.standstill_speed and self.replans < self.config.max_replans:
+            self.replans += 1
+            if self._plan_from(rear):
+                out = self.tracker.step(rear, speed, steer, gear)
+        if out.done and self.tracker is tr and self.replans < self.config.max_replans and self._needs_correction(centre):
+            self.replans += 1
+            if self._plan_from(rear):
+                out = self.tracker.step(rear, speed, steer, gear)
+        pedal = out.pedal
+        if pedal > -1.0 or abs(speed) >= p.standstill_speed:
+            swept = self._swept(rear)
+            if self.guard.must_hold(obs["pedestrians"], centre, swept):
+                pedal = -1.0
+                self.holds += 1
+        return np.array([pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0], dtype=np.float32)
+
+    def _swept(self, rear: tuple[float, float, float]) -> np.ndarray:
+        """Rear-axle poses the car occupies now and along the next ``lookahead`` metres of its path."""
+        tr = self.tracker
+        idx = tr.lookahead_indices(self.config.yielding.lookahead)[::5]
+        poses = np.stack([tr.path.x[idx], tr.path.y[idx], tr.path.yaw[idx]], axis=1)
+        return np.concatenate([np.array([rear]), poses], axis=0)
+
+    def _needs_correction(self, centre: tuple[float, float, float]) -> bool:
+        from ..env import slot_errors
+
+        t = self.env.scene.target
+        _, _, pe, oe = slot_errors(*centre, t.x, t.y, t.yaw, self.env.either_heading)
+        return pe > self.config.correct_position or oe > self.config.correct_heading_deg
+
+
+@dataclass
+class EpisodeRecord:
+    """Outcome of one expert episode."""
+
+    scenario: str
+    seed: int
+    success: bool
+    collision: bool
+    timeout: bool
+    termination: str | None
+    position_error: float
+    orientation_error: float
+    parking_time: float
+    steps: int
+    plan_time: float
+    """Wall time spent planning (first plan + re-plans), s."""
+    step_time: float
+    """Mean wall time of ``act`` per step, s."""
+    replans: int
+    holds: int
+    """Steps the car was held for pedestrians."""
+    collided_with: list[str]
+
+
+def run_expert_episodes(
+    scenario: str = "perpendicular",
+    episodes: int = 200,
+    seed: int = 0,
+    max_pedestrians: int = 4,
+    slot_split: str = "all",
+    snap: Snapper | None = None,
+    config: ExpertConfig | None = None,
+    env_kwargs: dict | None = None,
+    progress: bool = False,
+) -> list[EpisodeRecord]:
+    """Run the expert for ``episodes`` episodes with seeds ``seed, seed+1, ...`` (state-only env)."""
+    import gymnasium as gym
+
+    import gym_parking  # noqa: F401  (registers the ids)
+
+    gym_id = {"perpendicular": "gym_parking/Perpendicular-v0", "parallel": "gym_parking/Parallel-v0"}[scenario]
+    env = gym.make(
+        gym_id,
+        use_cameras=False,
+        render_mode=None,
+        max_pedestrians=max_pedestrians,
+        slot_split=slot_split,
+        **(env_kwargs or {}),
+    )
+    expert = ParkingExpert(config, snap=snap)
+    records = []
+    for k in range(episodes):
+        ep_seed = seed + k
+        obs, info = env.reset(seed=ep_seed)
+        expert.reset(env)
+        steps = 0
+        while True:
+            obs, _, terminated, truncated, info = env.step(expert.act(obs))
+            steps += 1
+            if terminated or truncated:
+                break
+        records.append(
+            EpisodeRecord(
+                scenario=scenario,
+                seed=ep_seed,
+                success=bool(info["is_success"]),
+                collision=bool(info["is_collision"]),
+                timeout=bool(info["is_timeout"]) or (bool(truncated) and not terminated),
+                termination=info["termination"] or ("timeout" if truncated else None),
+                position_error=float(info["position_error"]),
+                orientation_error=float(info["orientation_error"]),
+                parking_time=float(info["elapsed_time"]),
+                steps=steps,
+                plan_time=expert.plan_time,
+                step_time=expert.act_time / max(1, expert.steps),
+                replans=expert.replans,
+                holds=expert.holds,
+                collided_with=list(info["collided_with"]),
+            )
+        )
+        if progress:
+            r = records[-1]
+            print(
+                f"[{scenario} seed {ep_seed}] {r.termination} PE {r.position_error:.3f} OE {r.orientation_error:.3f} "
+                f"t {r.parking_time:.1f}s plan {1e3 * r.plan_time:.0f}ms replans {r.replans} holds {r.holds}",
+                flush=True,
+            )
+    env.close()
+    return records

@@ -1,0 +1,195 @@
+"""ParkformerPolicy: inference API, decoding, checkpoints, validation, processors."""
+
+from types import SimpleNamespace
+
+import pytest
+import torch
+from gym_parking.action_bins import ACTION_BINS_RELPATH, ActionBins, power_bins
+from gym_parking.features import ACTION, OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_PEDESTRIANS_FUTURE, OBS_STATE
+from lerobot_parkformer import ParkformerPolicy, make_parkformer_pre_post_processors
+from lerobot_parkformer.testing import observation, synthetic_batch, tiny_config
+
+
+def _policy(**overrides):
+    torch.manual_seed(0)
+    return ParkformerPolicy(tiny_config(**overrides))
+
+
+def _in_bins(actions, bins):
+    for axis, values in enumerate(bins.axis_values()):
+        v = torch.tensor(values)
+        assert ((actions[..., axis : axis + 1] - v).abs().min(-1).values < 1e-6).all()
+
+
+def test_select_action_chunk_and_explain_shapes():
+    policy = _policy()
+    obs = observation(synthetic_batch(3))
+    a = policy.select_action(obs)
+    assert a.shape == (3, 3) and a.dtype == torch.float32
+    chunk = policy.predict_action_chunk(obs)
+    assert chunk.shape == (3, 4, 3)
+    _in_bins(chunk, policy.config.action_bins)
+    torch.testing.assert_close(chunk[:, 0], a)  # select_action executes the first predicted step
+    ex = policy.explain(obs)
+    cfg = policy.config
+    assert ex["goal_attention"].shape == (3, cfg.n_heads, cfg.token_grid, cfg.token_grid)
+    torch.testing.assert_close(ex["goal_attention_mean"].sum((-1, -2)), torch.ones(3))
+    assert ex["pedestrian_prediction"].shape == (3, 4, 10, 2)
+    assert ex["pedestrian_present"].shape == (3, 4)
+    torch.testing.assert_close(ex["actions"], chunk)
+    assert ex["bev_extent"].tolist() == [-10.0, 10.0, -10.0, 10.0]
+
+
+def test_action_queue_and_reset():
+    policy = _policy(n_action_steps=2)
+    obs = observation(synthetic_batch(2))
+    chunk = policy.predict_action_chunk(obs)
+    first = policy.select_action(obs)
+    assert len(policy._action_queue) == 1
+    # The second call must come from the queue: feeding a different observation does not change it.
+    second = policy.select_action(observation(synthetic_batch(2, seed=7)))
+    torch.testing.assert_close(torch.stack([first, second], 1), chunk[:, :2])
+    policy.select_action(obs)
+    policy.reset()
+    assert len(policy._action_queue) == 0
+
+
+def _train_toy(policy, batch, max_steps=400):
+    opt = torch.optim.Adam(policy.parameters(), lr=2e-3)
+    policy.train()
+    for _ in range(max_steps):
+        loss, info = policy(batch)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        if info["token_acc"] == 1.0 and info["ctrl_loss"] < 0.05:
+            break
+    policy.eval()
+    return info
+
+
+def _decode_without_cache(model, memory, n_tokens):
+    """Reference greedy decoding that recomputes the whole prefix at every step (no KV cache)."""
+    tok = model.tokenizer
+    seq = torch.full((memory.shape[0], 1), tok.bos_id, dtype=torch.long)
+    for s in range(n_tokens):
+        logits = model.decoder(seq, memory)[:, -1].masked_fill(~tok.allowed[s], float("-inf"))
+        seq = torch.cat([seq, logits.argmax(-1, keepdim=True)], dim=1)
+    return seq[:, 1:]
+
+
+def test_autoregressive_decoding_equals_teacher_forced_argmax_on_trained_toy():
+    policy = _policy(perception="bev_gt")
+    batch = synthetic_batch(4, bins=policy.config.action_bins)
+    info = _train_toy(policy, batch)
+    assert info["token_acc"] == 1.0, info
+    model, tok = policy.model, policy.model.tokenizer
+    with torch.no_grad():
+        memory, _ = model.encode(batch)
+        n = 3 * policy.config.n_future_steps
+        ar = model.decoder.generate(memory, tok.bos_id, tok.allowed, n)
+        gt = tok.encode(batch[ACTION])[:, 1:-1]
+        torch.testing.assert_close(ar, gt)
+        # Teacher forcing on the generated prefix gives the same argmax at every position...
+        prefix = torch.cat([torch.full((4, 1), tok.bos_id), ar[:, :-1]], dim=1)
+        tf = model.decoder(prefix, memory).masked_fill(~tok.allowed[:n], float("-inf")).argmax(-1)
+        torch.testing.assert_close(tf, ar)
+        # ... and so does decoding without the KV cache.
+        torch.testing.assert_close(_decode_without_cache(model, memory, n), ar)
+    torch.testing.assert_close(policy.predict_action_chunk(observation(batch)), batch[ACTION])
+
+
+def test_kv_cache_matches_recomputation_on_untrained_model():
+    policy = _policy()
+    batch = synthetic_batch(3)
+    with torch.no_grad():
+        memory, _ = policy.model.encode(batch)
+        tok = policy.model.tokenizer
+        ar = policy.model.decoder.generate(memory, tok.bos_id, tok.allowed, 13)
+        torch.testing.assert_close(_decode_without_cache(policy.model, memory, 13), ar)
+    assert (ar[:, -1] == tok.eos_id).all()
+
+
+def test_sampling_option():
+    policy = _policy(decoding="sample", temperature=1e-4)
+    obs = observation(synthetic_batch(2))
+    sampled = policy.predict_action_chunk(obs, generator=torch.Generator().manual_seed(0))
+    policy.config.decoding = "greedy"
+    torch.testing.assert_close(sampled, policy.predict_action_chunk(obs))  # T -> 0 is greedy
+    policy.config.decoding, policy.config.temperature = "sample", 5.0
+    hot = [policy.predict_action_chunk(obs, generator=torch.Generator().manual_seed(s)) for s in range(3)]
+    _in_bins(hot[0], policy.config.action_bins)
+    assert not all(torch.equal(hot[0], h) for h in hot[1:])
+
+
+def test_save_and_load_give_identical_actions(tmp_path):
+    policy = _policy(steer_bins=list(power_bins(21, 1.5)))
+    batch = synthetic_batch(2, bins=policy.config.action_bins)
+    _train_toy(policy, batch, max_steps=3)  # move the weights (and BatchNorm statistics) off their init
+    obs = observation(batch)
+    expected = policy.predict_action_chunk(obs)
+    policy.save_pretrained(tmp_path)
+    loaded = ParkformerPolicy.from_pretrained(tmp_path)
+    assert loaded.config.steer_bins == policy.config.steer_bins
+    torch.testing.assert_close(loaded.predict_action_chunk(obs), expected, rtol=0, atol=0)
+    torch.testing.assert_close(loaded.select_action(obs), expected[:, 0], rtol=0, atol=0)
+
+
+def test_invalid_batches_name_the_feature():
+    policy = _policy()
+    obs = observation(synthetic_batch(2))
+    missing = {k: v for k, v in obs.items() if k != "observation.images.left"}
+    with pytest.raises(ValueError, match=r"observation\.images\.left"):
+        policy.select_action(missing)
+    with pytest.raises(ValueError, match=r"observation\.goal"):
+        policy.select_action({**obs, OBS_GOAL: torch.zeros(2, 2)})
+    with pytest.raises(ValueError, match=r"observation\.pedestrians"):
+        policy.select_action({**obs, OBS_PEDESTRIANS: torch.zeros(2, 4, 10, 5)})
+    with pytest.raises(ValueError, match=r"observation\.images\.front"):
+        policy.select_action({**obs, "observation.images.front": torch.zeros(2, 3, 32, 32)})
+    with pytest.raises(ValueError, match=r"observation\.state"):
+        policy.select_action({k: v for k, v in obs.items() if k != OBS_STATE})
+    with pytest.raises(ValueError, match=r"observation\.bev"):
+        _policy(perception="bev_gt").select_action({k: v for k, v in obs.items() if k != OBS_BEV})
+    # Without pedestrians the feature is not needed.
+    _policy(use_pedestrians=False).select_action({k: v for k, v in obs.items() if k != OBS_PEDESTRIANS})
+    with pytest.raises(ValueError, match="input features"):
+        cfg = tiny_config()
+        cfg.input_features.pop("observation.images.rear")
+        ParkformerPolicy(cfg)
+
+
+def test_bins_are_read_from_the_dataset_metadata(tmp_path):
+    bins = ActionBins(throttle_brake=power_bins(9, 2.0), steer=power_bins(15, 2.0))
+    (tmp_path / "meta").mkdir()
+    bins.save(tmp_path / ACTION_BINS_RELPATH)
+    policy = ParkformerPolicy(tiny_config(), dataset_meta=SimpleNamespace(root=tmp_path))
+    assert policy.config.action_bins == bins
+    assert policy.model.tokenizer.vocab_size == 9 + 15 + 2 + 3
+    _in_bins(policy.predict_action_chunk(observation(synthetic_batch(2))), bins)
+    # Opting out keeps the config's bins.
+    kept = ParkformerPolicy(tiny_config(action_bins_from_dataset=False), dataset_meta=SimpleNamespace(root=tmp_path))
+    assert kept.config.action_bins == ActionBins()
+
+
+def test_processor_normalizes_state_only_and_round_trips(tmp_path):
+    cfg = tiny_config()
+    batch = synthetic_batch(2)
+    stats = {
+        OBS_STATE: {"mean": torch.full((4,), 1.0), "std": torch.full((4,), 2.0)},
+        OBS_GOAL: {"mean": torch.full((3,), 5.0), "std": torch.full((3,), 9.0)},
+        OBS_PEDESTRIANS: {"mean": torch.full((7,), 5.0), "std": torch.full((7,), 9.0)},
+        ACTION: {"mean": torch.full((3,), 5.0), "std": torch.full((3,), 9.0)},
+    }
+    pre, post = make_parkformer_pre_post_processors(cfg, dataset_stats=stats)
+    out = pre(dict(batch))
+    torch.testing.assert_close(out[OBS_STATE], (batch[OBS_STATE] - 1.0) / 2.0)
+    for key in (OBS_GOAL, OBS_PEDESTRIANS, OBS_PEDESTRIANS_FUTURE, "observation.images.left", ACTION):
+        torch.testing.assert_close(out[key], batch[key])  # geometry and tokens untouched
+    torch.testing.assert_close(post(batch[ACTION][:, 0]), batch[ACTION][:, 0])
+    pre.save_pretrained(tmp_path)
+    from lerobot.processor import PolicyProcessorPipeline
+
+    reloaded = PolicyProcessorPipeline.from_pretrained(tmp_path, config_filename="policy_preprocessor.json")
+    torch.testing.assert_close(reloaded(dict(batch))[OBS_STATE], out[OBS_STATE])
+    torch.testing.assert_close(reloaded(dict(batch))[OBS_GOAL], batch[OBS_GOAL])
