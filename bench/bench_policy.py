@@ -35,6 +35,8 @@ CAMERAS = ("front", "rear", "left", "right")
 
 
 def _features(image: int, bev: int) -> tuple[dict, dict]:
+    from lerobot.configs.types import FeatureType, PolicyFeature
+
     from gym_parking.features import (
         CAMERA_KEYS,
         MAX_PEDESTRIANS,
@@ -45,7 +47,6 @@ def _features(image: int, bev: int) -> tuple[dict, dict]:
         PED_FEATURES,
         PED_HISTORY,
     )
-    from lerobot.configs.types import FeatureType, PolicyFeature
 
     inputs = {k: PolicyFeature(FeatureType.VISUAL, (3, image, image)) for k in CAMERA_KEYS}
     inputs[OBS_STATE] = PolicyFeature(FeatureType.STATE, (4,))
@@ -73,13 +74,16 @@ def make_parkformer(args: argparse.Namespace) -> torch.nn.Module:
 
 
 def make_act(args: argparse.Namespace) -> torch.nn.Module:
-    from gym_parking.features import CAMERA_KEYS, OBS_STATE
     from lerobot.policies.act.configuration_act import ACTConfig
     from lerobot.policies.act.modeling_act import ACTPolicy
 
+    from gym_parking.features import CAMERA_KEYS, OBS_STATE
+
     inputs, outputs = _features(args.image_size, args.bev_size)
     inputs = {k: v for k, v in inputs.items() if k in (*CAMERA_KEYS, OBS_STATE)}
-    cfg = ACTConfig(device="cpu", input_features=inputs, output_features=outputs, pretrained_backbone_weights=None)
+    cfg = ACTConfig(
+        device="cpu", input_features=inputs, output_features=outputs, pretrained_backbone_weights=None
+    )
     return ACTPolicy(cfg)
 
 
@@ -152,8 +156,9 @@ class Runner:
 
 def _peak_memory_child(which: str, args: argparse.Namespace, queue: Any) -> None:
     torch.set_num_threads(args.threads)
-    import lerobot_parkformer  # noqa: F401  (imports before the baseline so it is not counted)
     from lerobot.policies.act import modeling_act  # noqa: F401
+
+    import lerobot_parkformer  # noqa: F401  (imports before the baseline so it is not counted)
 
     base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     policy = make_parkformer(args) if which == "parkformer" else make_act(args)
@@ -183,11 +188,15 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--batch-size", type=int, default=8)
     ap.add_argument("--image-size", type=int, default=128)
-    ap.add_argument("--bev-size", type=int, default=64, help="side of the GT raster fed with --perception bev_gt")
+    ap.add_argument(
+        "--bev-size", type=int, default=64, help="side of the GT raster fed with --perception bev_gt"
+    )
     ap.add_argument("--select-iters", type=int, default=30)
     ap.add_argument("--train-iters", type=int, default=6)
     ap.add_argument("--perception", choices=("cameras", "bev_gt"), default=None)
-    ap.add_argument("--config", default=None, help="a train config JSON whose 'policy' block overrides defaults")
+    ap.add_argument(
+        "--config", default=None, help="a train config JSON whose 'policy' block overrides defaults"
+    )
     ap.add_argument("--no-act", action="store_true", help="skip ACT (ParkFormer figures only)")
     ap.add_argument("--no-memory", action="store_true", help="skip the peak-memory child processes")
     ap.add_argument("--json", default=None, help="also write the results to this file")

@@ -22,17 +22,25 @@ from gym_parking.render import SceneRenderer
 from gym_parking.vehicle import VehicleParams
 
 
-def median_ms(fn, args_list: list, calls: int) -> float:
-    """Median wall time of ``fn(*args)`` in ms, cycling through ``args_list``, after a short warm-up."""
+def timings_ms(fn, args_list: list, calls: int) -> tuple[float, float, float]:
+    """Median wall time, 10th percentile wall time and median thread CPU time of ``fn(*args)``, in ms, cycling
+    through ``args_list`` after a short warm-up. On a shared machine the wall-time median includes waiting for a core;
+    the CPU time does not."""
     for a in args_list[:5]:
         fn(*a)
-    times = []
+    wall, cpu = [], []
     for i in range(calls):
         a = args_list[i % len(args_list)]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         fn(*a)
-        times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)
+    wall.sort()
+    return 1e3 * statistics.median(wall), 1e3 * wall[len(wall) // 10], 1e3 * statistics.median(cpu)
+
+
+def report(label: str, t: tuple[float, float, float]) -> None:
+    print(f"{label:<38} median {t[0]:7.3f} ms   p10 {t[1]:7.3f} ms   cpu median {t[2]:7.3f} ms")
 
 
 def main() -> None:
@@ -67,14 +75,22 @@ def main() -> None:
         f"cameras={len(r.rig)}x{args.size}x{args.size} cv_threads={cv2.getNumThreads()} init_ms={init_ms:.1f}"
     )
     cases = list(zip(poses, peds, strict=True))
-    ms = median_ms(lambda p, q: r.render_cameras(p, q), cases, args.calls)
-    print(f"render_cameras (4 cams, no depth): {ms:.3f} ms median")
-    ms = median_ms(lambda p, q: r.render_cameras(p, q, depth=True), cases, args.calls)
-    print(f"render_cameras (4 cams, depth):    {ms:.3f} ms median")
-    ms = median_ms(lambda p, q: r.render_bev(p, q), cases, args.calls)
-    print(f"render_bev ({r.bev_spec.shape[0]}x{r.bev_spec.shape[1]}):            {ms:.3f} ms median")
-    ms = median_ms(lambda p, q: r.render_top_view(p, 0.1, q, size=512), cases, max(50, args.calls // 8))
-    print(f"render_top_view (512, 30 m window): {ms:.3f} ms median")
+    report(
+        "render_cameras (4 cams, no depth)",
+        timings_ms(lambda p, q: r.render_cameras(p, q), cases, args.calls),
+    )
+    report(
+        "render_cameras (4 cams, depth)",
+        timings_ms(lambda p, q: r.render_cameras(p, q, depth=True), cases, args.calls),
+    )
+    report(
+        f"render_bev ({r.bev_spec.shape[0]}x{r.bev_spec.shape[1]})",
+        timings_ms(r.render_bev, cases, args.calls),
+    )
+    report(
+        "render_top_view (512 px, 30 m window)",
+        timings_ms(lambda p, q: r.render_top_view(p, 0.1, q), cases, max(50, args.calls // 8)),
+    )
 
 
 if __name__ == "__main__":

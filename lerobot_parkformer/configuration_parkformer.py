@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from lerobot.configs import NormalizationMode, PreTrainedConfig
+from lerobot.optim import AdamWConfig
+
 from gym_parking.action_bins import DEFAULT_ACTION_BINS, ActionBins
 from gym_parking.features import (
     OBS_BEV,
@@ -13,8 +16,6 @@ from gym_parking.features import (
     OBS_STATE,
 )
 from gym_parking.rig import CAMERA_NAMES, BevSpec
-from lerobot.configs import NormalizationMode, PreTrainedConfig
-from lerobot.optim import AdamWConfig
 
 PERCEPTIONS = ("cameras", "bev_gt")
 GOAL_FUSIONS = ("cross_attention", "concat")
@@ -178,7 +179,9 @@ class ParkformerConfig(PreTrainedConfig):
                 f"n_action_steps must be in [1, n_future_steps={self.n_future_steps}], got {self.n_action_steps}"
             )
         if self.n_obs_steps != 1:
-            raise ValueError(f"ParkFormer uses the current observation only; got n_obs_steps={self.n_obs_steps}")
+            raise ValueError(
+                f"ParkFormer uses the current observation only; got n_obs_steps={self.n_obs_steps}"
+            )
         if (self.d_model + self.d_motion) % self.n_heads:
             raise ValueError(f"d_model + d_motion must be divisible by n_heads={self.n_heads}")
         if self.d_motion % self.n_motion_heads:
@@ -190,7 +193,9 @@ class ParkformerConfig(PreTrainedConfig):
                 f"fusion_token_grid={self.fusion_token_grid} must divide token_grid={self.token_grid}"
             )
         if len(self.backbone_blocks) != 2:
-            raise ValueError(f"backbone_blocks needs 2 entries (stride 4, stride 8), got {self.backbone_blocks}")
+            raise ValueError(
+                f"backbone_blocks needs 2 entries (stride 4, stride 8), got {self.backbone_blocks}"
+            )
         if len(self.backbone_channels) != 3:
             raise ValueError(f"backbone_channels needs 3 stage widths, got {self.backbone_channels}")
         if self.temperature <= 0:
@@ -254,7 +259,9 @@ class ParkformerConfig(PreTrainedConfig):
             if len(shape) != 3 or shape[0] != 3 or shape[1] % 8 or shape[2] % 8:
                 raise ValueError(f"Camera features must be (3, H, W) with H, W divisible by 8, got {shape}")
         if self.action_feature is not None and tuple(self.action_feature.shape) != (3,):
-            raise ValueError(f"ParkFormer's action is (3,) [throttle_brake, steer, reverse], got {self.action_feature.shape}")
+            raise ValueError(
+                f"ParkFormer's action is (3,) [throttle_brake, steer, reverse], got {self.action_feature.shape}"
+            )
 
     @property
     def image_size(self) -> tuple[int, int]:
@@ -276,4 +283,3 @@ class ParkformerConfig(PreTrainedConfig):
     @property
     def reward_delta_indices(self) -> None:
         return None
-

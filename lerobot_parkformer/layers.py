@@ -31,9 +31,7 @@ def sincos_2d(rows: int, cols: int, dim: int) -> Tensor:
         raise ValueError(f"2D sine-cosine encoding needs a dimension divisible by 4, got {dim}")
     pe_r = sincos_1d(rows, dim // 2)  # (rows, dim/2)
     pe_c = sincos_1d(cols, dim // 2)  # (cols, dim/2)
-    pe = torch.cat(
-        [pe_r[:, None, :].expand(rows, cols, -1), pe_c[None, :, :].expand(rows, cols, -1)], dim=-1
-    )
+    pe = torch.cat([pe_r[:, None, :].expand(rows, cols, -1), pe_c[None, :, :].expand(rows, cols, -1)], dim=-1)
     return pe.reshape(rows * cols, dim)
 
 

@@ -12,8 +12,9 @@ from collections.abc import Sequence
 import numpy as np
 import torch
 import torch.nn.functional as F  # noqa: N812
-from gym_parking.rig import DEFAULT_RIG, BevSpec, CameraSpec
 from torch import Tensor, nn
+
+from gym_parking.rig import DEFAULT_RIG, BevSpec, CameraSpec
 
 from .layers import ConvBNReLU, ResBlock
 

@@ -24,6 +24,9 @@ from typing import Any
 
 import torch
 import torch.nn.functional as F  # noqa: N812
+from lerobot.policies.pretrained import PreTrainedPolicy
+from torch import Tensor, nn
+
 from gym_parking.action_bins import ActionBins
 from gym_parking.features import (
     ACTION,
@@ -37,8 +40,6 @@ from gym_parking.features import (
     OBS_STATE,
     PED_FEATURES,
 )
-from lerobot.policies.pretrained import PreTrainedPolicy
-from torch import Tensor, nn
 
 from .configuration_parkformer import ParkformerConfig
 from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
@@ -243,7 +244,14 @@ class ControlDecoder(nn.Module):
     """
 
     def __init__(
-        self, vocab_size: int, max_len: int, dim: int, n_heads: int, ff_dim: int, n_layers: int, dropout: float
+        self,
+        vocab_size: int,
+        max_len: int,
+        dim: int,
+        n_heads: int,
+        ff_dim: int,
+        n_layers: int,
+        dropout: float,
     ) -> None:
         super().__init__()
         self.tok_emb = nn.Embedding(vocab_size, dim)
@@ -495,7 +503,6 @@ class ParkformerPolicy(PreTrainedPolicy):
         config.validate_features()
         if dataset_meta is not None and config.action_bins_from_dataset:
             self._read_dataset_bins(dataset_meta)
-        self.config = config
         self.model = ParkformerModel(config)
         self.reset()
 
@@ -503,13 +510,17 @@ class ParkformerPolicy(PreTrainedPolicy):
         root = getattr(dataset_meta, "root", None)
         bins = ActionBins.from_dataset_root(root) if root is not None else None
         if bins is None:
-            logger.warning("No meta/action_bins.json in the dataset; ParkFormer keeps the bins of its config.")
+            logger.warning(
+                "No meta/action_bins.json in the dataset; ParkFormer keeps the bins of its config."
+            )
             return
         if bins == self.config.action_bins:
             return
         if self.config.pretrained_path:
             # The checkpoint's vocabulary is baked into its weights; keep it.
-            logger.warning("The dataset's action bins differ from the checkpoint's; keeping the checkpoint's.")
+            logger.warning(
+                "The dataset's action bins differ from the checkpoint's; keeping the checkpoint's."
+            )
             return
         logger.info("ParkFormer tokenizer built from %s/meta/action_bins.json (sizes %s)", root, bins.sizes)
         self.config.set_action_bins(bins)
@@ -539,7 +550,11 @@ class ParkformerPolicy(PreTrainedPolicy):
 
         expect(OBS_GOAL, (GOAL_DIM,))
         state_dim = max(cfg.ego_state_indices) + 1
-        if batch[OBS_STATE].ndim != 2 or batch[OBS_STATE].shape[0] != b or batch[OBS_STATE].shape[1] < state_dim:
+        if (
+            batch[OBS_STATE].ndim != 2
+            or batch[OBS_STATE].shape[0] != b
+            or batch[OBS_STATE].shape[1] < state_dim
+        ):
             raise ValueError(
                 f"ParkFormer input feature '{OBS_STATE}' must have shape (B, >= {state_dim}), "
                 f"got {tuple(batch[OBS_STATE].shape)}"
@@ -551,7 +566,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         else:
             got = tuple(batch[OBS_BEV].shape)
             if len(got) != 4 or got[:2] != (b, NUM_BEV_CLASSES):
-                raise ValueError(f"ParkFormer input feature '{OBS_BEV}' must be (B, {NUM_BEV_CLASSES}, r, c), got {got}")
+                raise ValueError(
+                    f"ParkFormer input feature '{OBS_BEV}' must be (B, {NUM_BEV_CLASSES}, r, c), got {got}"
+                )
         if cfg.use_pedestrians:
             got = tuple(batch[OBS_PEDESTRIANS].shape)
             if len(got) != 4 or got[0] != b or got[3] != PED_FEATURES:
@@ -623,7 +640,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         tokens = tok.encode(actions, batch.get(f"{ACTION}_is_pad"))
         logits = self.model.decoder(tokens[:, :-1], memory)
         target = tokens[:, 1:]
-        ctrl = F.cross_entropy(logits.reshape(-1, tok.vocab_size), target.reshape(-1), ignore_index=tok.pad_id)
+        ctrl = F.cross_entropy(
+            logits.reshape(-1, tok.vocab_size), target.reshape(-1), ignore_index=tok.pad_id
+        )
         loss = ctrl
         info: dict[str, float] = {"ctrl_loss": ctrl.item()}
         with torch.no_grad():

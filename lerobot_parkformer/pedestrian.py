@@ -46,9 +46,7 @@ class PedestrianPredictor(nn.Module):
         self.delta_head = nn.Linear(hidden_dim, 2)
         self.emb_head = nn.Linear(hidden_dim, out_dim)
 
-    def forward(
-        self, history: Tensor, future: Tensor | None = None
-    ) -> tuple[Tensor, Tensor]:
+    def forward(self, history: Tensor, future: Tensor | None = None) -> tuple[Tensor, Tensor]:
         """history (B, K, H, 7); future (B, K, F, 3) ground truth [x, y, mask] for teacher forcing (or None)."""
         b, k, h, _ = history.shape
         x = (history / self.input_scale).reshape(b * k, h, 7)

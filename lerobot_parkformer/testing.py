@@ -5,6 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 import torch
+from lerobot.configs.types import FeatureType, PolicyFeature
+
 from gym_parking.action_bins import ActionBins
 from gym_parking.features import (
     ACTION,
@@ -22,7 +24,6 @@ from gym_parking.features import (
     PED_HISTORY,
     STATE_DIM,
 )
-from lerobot.configs.types import FeatureType, PolicyFeature
 
 from .configuration_parkformer import ParkformerConfig
 

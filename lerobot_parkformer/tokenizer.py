@@ -16,8 +16,9 @@ padding in the dataset (past the episode end, ``action_is_pad``) become PAD and 
 from __future__ import annotations
 
 import torch
-from gym_parking.action_bins import ActionBins
 from torch import Tensor, nn
+
+from gym_parking.action_bins import ActionBins
 
 
 class ControlTokenizer(nn.Module):

@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+
 from gym_parking.action_bins import ACTION_BINS_RELPATH, DEFAULT_ACTION_BINS, ActionBins, power_bins
 
 

@@ -4,6 +4,7 @@ from types import SimpleNamespace
 
 import pytest
 import torch
+
 from gym_parking.action_bins import ACTION_BINS_RELPATH, ActionBins, power_bins
 from gym_parking.features import ACTION, OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_PEDESTRIANS_FUTURE, OBS_STATE
 from lerobot_parkformer import ParkformerPolicy, make_parkformer_pre_post_processors
@@ -168,7 +169,9 @@ def test_bins_are_read_from_the_dataset_metadata(tmp_path):
     assert policy.model.tokenizer.vocab_size == 9 + 15 + 2 + 3
     _in_bins(policy.predict_action_chunk(observation(synthetic_batch(2))), bins)
     # Opting out keeps the config's bins.
-    kept = ParkformerPolicy(tiny_config(action_bins_from_dataset=False), dataset_meta=SimpleNamespace(root=tmp_path))
+    kept = ParkformerPolicy(
+        tiny_config(action_bins_from_dataset=False), dataset_meta=SimpleNamespace(root=tmp_path)
+    )
     assert kept.config.action_bins == ActionBins()
 
 

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import torch
+
 from gym_parking.features import OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_STATE
 from gym_parking.rig import DEFAULT_RIG, BevSpec, project_ego_points
 from lerobot_parkformer.layers import sincos_2d
@@ -33,14 +34,18 @@ def test_backbone_and_bev_encoder_shapes():
 
 def test_liftsplat_shapes():
     spec = BevSpec(resolution=0.625)
-    lss = LiftSplat(32, 16, DEFAULT_RIG, (64, 64), spec, depth_bins=12, depth_range=(0.5, 12.5), z_range=(-1, 3))
+    lss = LiftSplat(
+        32, 16, DEFAULT_RIG, (64, 64), spec, depth_bins=12, depth_range=(0.5, 12.5), z_range=(-1, 3)
+    )
     bev, depth = lss(torch.rand(2, 4, 32, 8, 8))
     assert bev.shape == (2, 16, 32, 32) and depth.shape == (2, 4, 12, 8, 8)
     with pytest.raises(ValueError, match="LiftSplat expects"):
         lss(torch.rand(2, 3, 32, 8, 8))
 
 
-@pytest.mark.parametrize(("cam_index", "v", "u", "k"), [(0, 10, 3, 20), (1, 12, 9, 6), (2, 14, 5, 10), (3, 9, 12, 3)])
+@pytest.mark.parametrize(
+    ("cam_index", "v", "u", "k"), [(0, 10, 3, 20), (1, 12, 9, 6), (2, 14, 5, 10), (3, 9, 12, 3)]
+)
 def test_splat_puts_known_pixel_and_depth_into_right_cell(cam_index, v, u, k):
     """A feature lifted from feature pixel (v, u) at depth bin k of one camera lands in the BEV cell under it."""
     image, stride, n_bins = 128, 8, 48

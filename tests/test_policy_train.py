@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+
 from gym_parking.action_bins import ACTION_BINS_RELPATH, ActionBins, power_bins
 from gym_parking.features import ACTION, lerobot_dataset_features
 
@@ -38,7 +39,9 @@ def _record(root: Path, n_episodes: int = 2, n_frames: int = 16, seed: int = 0):
             ped = frame["observation.pedestrians"]
             ped[..., 6] = 1.0
             frame["observation.pedestrians_future"][..., 2] = 1.0
-            frame["observation.depth"] = rng.uniform(0.0, 14.0, feats["observation.depth"]["shape"]).astype(np.float32)
+            frame["observation.depth"] = rng.uniform(0.0, 14.0, feats["observation.depth"]["shape"]).astype(
+                np.float32
+            )
             a = np.array([np.sin(0.4 * t), np.cos(0.3 * t), float(t > n_frames // 2)])
             frame[ACTION] = BINS.snap(a).astype(np.float32)
             frame["task"] = "park"
@@ -64,36 +67,52 @@ def _loader(root, cfg, episodes=None, batch_size=16):
     return ds, torch.utils.data.DataLoader(ds, batch_size=batch_size, shuffle=False)
 
 
-def test_loss_falls_and_overfits_one_episode(tiny_dataset):
+def _make(root, **overrides):
+    """Policy and processors through LeRobot's own factories, features taken from the dataset."""
     from lerobot.policies.factory import make_policy, make_pre_post_processors
+
     from lerobot_parkformer.testing import tiny_config
 
     torch.manual_seed(0)
-    cfg = tiny_config(image_size=IMAGE, bev_size=BEV, depth_loss_weight=0.1, bev_seg_loss_weight=0.1)
+    cfg = tiny_config(image_size=IMAGE, bev_size=BEV, **overrides)
     cfg.input_features, cfg.output_features = {}, {}
-    ds, loader = _loader(tiny_dataset, cfg, episodes=[0])
+    ds, loader = _loader(root, cfg, episodes=[0])
     policy = make_policy(cfg, ds_meta=ds.meta)
-    # The tokenizer was rebuilt from the dataset's meta/action_bins.json.
-    assert policy.config.action_bins == BINS and policy.model.tokenizer.vocab_size == 21 + 31 + 2 + 3
     pre, _ = make_pre_post_processors(policy.config, dataset_stats=ds.meta.stats)
-    batch = pre(next(iter(loader)))
-    assert batch[ACTION].shape == (16, 4, 3) and batch["action_is_pad"].any()  # episode end is padded
+    return policy, pre(next(iter(loader)))
 
+
+def _fit(policy, batch, steps):
     opt = torch.optim.Adam(policy.parameters(), lr=3e-3)
-    losses, infos = [], []
+    losses, info = [], {}
     policy.train()
-    for _ in range(150):
+    for _ in range(steps):
         loss, info = policy(batch)
         opt.zero_grad()
         loss.backward()
         opt.step()
         losses.append(loss.item())
-        infos.append(info)
         if info["token_acc"] == 1.0 and info["ctrl_loss"] < 0.05:
             break
-    assert {"ctrl_loss", "ped_loss", "depth_loss", "seg_loss"} <= set(infos[-1])
+    return losses, info
+
+
+def test_camera_path_losses_fall(tiny_dataset):
+    policy, batch = _make(tiny_dataset, depth_loss_weight=0.5, bev_seg_loss_weight=0.5)
+    losses, info = _fit(policy, batch, steps=20)
+    assert {"ctrl_loss", "ped_loss", "depth_loss", "seg_loss"} <= set(info)
+    assert np.mean(losses[-3:]) < 0.6 * np.mean(losses[:3])
+
+
+def test_loss_falls_and_overfits_one_episode(tiny_dataset):
+    # The fast bev_gt perception: everything after the BEV is the camera path's.
+    policy, batch = _make(tiny_dataset, perception="bev_gt")
+    # The tokenizer was rebuilt from the dataset's meta/action_bins.json.
+    assert policy.config.action_bins == BINS and policy.model.tokenizer.vocab_size == 21 + 31 + 2 + 3
+    assert batch[ACTION].shape == (16, 4, 3) and batch["action_is_pad"].any()  # episode end is padded
+    losses, info = _fit(policy, batch, steps=150)
     assert np.mean(losses[-5:]) < 0.5 * np.mean(losses[:5])
-    assert infos[-1]["token_acc"] >= 0.98, infos[-1]
+    assert info["token_acc"] >= 0.98, info
     # Closed form check of the overfit: the decoded chunks reproduce the episode's (non-padded) actions.
     chunk = policy.predict_action_chunk(batch)
     keep = ~batch["action_is_pad"]

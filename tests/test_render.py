@@ -139,6 +139,13 @@ def test_shapes_dtypes_and_determinism(lot) -> None:
     for name in CAMERA_NAMES:
         np.testing.assert_array_equal(again[name], pixels[name])
         np.testing.assert_array_equal(depth3[name], depth2[name])
+    # More pedestrians than the preallocated frame buffers hold, after fewer: same as a fresh renderer.
+    crowd = np.array(pose[:2]) + np.random.default_rng(1).uniform(-8.0, 8.0, (12, 2))
+    grown = r.render_cameras(pose, crowd)[0]
+    fresh = SceneRenderer(scene).render_cameras(pose, crowd)[0]
+    for name in CAMERA_NAMES:
+        np.testing.assert_array_equal(grown[name], fresh[name])
+    np.testing.assert_array_equal(r.render_cameras(pose, peds)[0]["front"], pixels["front"])
     # No pedestrians at all, and a non-square image size.
     r2 = SceneRenderer(scene, image_size=(96, 160))
     out, d = r2.render_cameras(pose, np.zeros((0, 2)), depth=True)

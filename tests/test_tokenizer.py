@@ -2,6 +2,7 @@
 
 import numpy as np
 import torch
+
 from gym_parking.action_bins import DEFAULT_ACTION_BINS, ActionBins
 from lerobot_parkformer.tokenizer import ControlTokenizer
 
@@ -31,7 +32,11 @@ def test_layout_vocabulary_and_padding():
     tok = ControlTokenizer(bins, n_steps=4)
     n_tb, n_st, n_rev = bins.sizes
     assert tok.vocab_size == n_tb + n_st + n_rev + 3
-    assert (tok.bos_id, tok.eos_id, tok.pad_id) == (n_tb + n_st + n_rev, n_tb + n_st + n_rev + 1, tok.vocab_size - 1)
+    assert (tok.bos_id, tok.eos_id, tok.pad_id) == (
+        n_tb + n_st + n_rev,
+        n_tb + n_st + n_rev + 1,
+        tok.vocab_size - 1,
+    )
     a = _snapped(3, 4)
     pad = torch.tensor([[False, False, True, True], [False] * 4, [False, True, True, True]])
     ids = tok.encode(a, pad)

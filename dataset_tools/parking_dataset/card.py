@@ -28,13 +28,18 @@ def _features_table(features: dict[str, dict]) -> str:
     rows = ["| feature | dtype | shape | names |", "|---|---|---|---|"]
     for key, ft in features.items():
         names = ft.get("names")
-        names_s = ", ".join(map(str, names)) if isinstance(names, list) else ("" if names is None else str(names))
+        names_s = (
+            ", ".join(map(str, names)) if isinstance(names, list) else ("" if names is None else str(names))
+        )
         rows.append(f"| `{key}` | {ft['dtype']} | {tuple(ft['shape'])} | {names_s} |")
     return "\n".join(rows)
 
 
 def _rig_table(rig: dict[str, Any]) -> str:
-    rows = ["| camera | position (m, ego) | yaw (deg) | pitch (deg) | FOV (deg) | fx = fy (px) |", "|---|---|---|---|---|---|"]
+    rows = [
+        "| camera | position (m, ego) | yaw (deg) | pitch (deg) | FOV (deg) | fx = fy (px) |",
+        "|---|---|---|---|---|---|",
+    ]
     for cam in rig["cameras"]:
         pos = ", ".join(f"{v:+.2f}" for v in cam["position_m"])
         rows.append(
@@ -85,8 +90,8 @@ world rendered by four surround perspective cameras), recorded for re-creating
 ParkFormer (Fu et al., code: https://github.com/little-snail-f/ParkFormer) as a LeRobot plugin.
 {meta.total_episodes} episodes, {meta.total_frames} frames at {meta.fps} Hz; scenarios: {per_scenario}.
 Every episode was driven by the scripted expert (hybrid A* / Reeds-Shepp planner and a tracker that yields to
-pedestrians) and kept only when it succeeded with a final position error below {quality['max_position_error']} m and
-an orientation error below {quality['max_orientation_error_deg']} deg (the paper's filter); rejected seeds are
+pedestrians) and kept only when it succeeded with a final position error below {quality["max_position_error"]} m and
+an orientation error below {quality["max_orientation_error_deg"]} deg (the paper's filter); rejected seeds are
 listed in `meta/parking_episodes.json`.
 
 ### Load it
@@ -110,13 +115,13 @@ of the pedestrian-trajectory loss). `action` = [throttle_brake, steer, reverse],
 
 ### Camera rig (recorded once in `meta/parking_rig.json`)
 
-Images {rig['image_size']['height']} x {rig['image_size']['width']}; ego frame x forward, y left, z up; camera frame
+Images {rig["image_size"]["height"]} x {rig["image_size"]["width"]}; ego frame x forward, y left, z up; camera frame
 OpenCV. Full 3x3 intrinsics and 4x4 camera -> ego extrinsics are in the JSON file.
 
 {_rig_table(rig)}
 
-BEV grid (for `observation.bev` when recorded): [{rig['bev']['x_min']}, {rig['bev']['x_max']}] m x
-[{rig['bev']['y_min']}, {rig['bev']['y_max']}] m at {rig['bev']['resolution_m']} m, classes {rig['bev']['classes']}.
+BEV grid (for `observation.bev` when recorded): [{rig["bev"]["x_min"]}, {rig["bev"]["x_max"]}] m x
+[{rig["bev"]["y_min"]}, {rig["bev"]["y_max"]}] m at {rig["bev"]["resolution_m"]} m, classes {rig["bev"]["classes"]}.
 
 ### Discrete actions (`meta/action_bins.json`)
 
@@ -127,15 +132,15 @@ action and decoding it back is exact; `ActionBins.from_dataset_root(root)` rebui
 
 ### How it was made
 
-- generator: `{info['generator']}` version {info['generator_version']} (`parking-dataset record`), settings
-  fingerprint `{info['settings_fingerprint']}`; full settings in `meta/parking_dataset.json`
-- target slots: split `{info['slot_split']}` (E2E Parking's protocol: train on even slots, evaluate on odd ones)
-- pedestrians: up to {settings['max_pedestrians']} per episode; seeds: {info['seeds']['rule']}, base seed
-  {info['seeds']['base_seed']}
+- generator: `{info["generator"]}` version {info["generator_version"]} (`parking-dataset record`), settings
+  fingerprint `{info["settings_fingerprint"]}`; full settings in `meta/parking_dataset.json`
+- target slots: split `{info["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones)
+- pedestrians: up to {settings["max_pedestrians"]} per episode; seeds: {info["seeds"]["rule"]}, base seed
+  {info["seeds"]["base_seed"]}
 
 ### The expert's measured figures
 
-{_expert_text(info['expert'])}
+{_expert_text(info["expert"])}
 """
 
 

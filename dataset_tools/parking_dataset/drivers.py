@@ -8,31 +8,30 @@ from __future__ import annotations
 
 import importlib
 
+from gym_parking.action_bins import DEFAULT_ACTION_BINS
+
 from .episode import Driver
 
 EXPERT = "expert"
 
 
 class ExpertUnavailableError(RuntimeError):
-    """The expert package (``gym_parking.expert.ParkingExpert``) cannot be imported."""
+    """The expert (``gym_parking.expert.expert.ParkingExpert``) cannot be imported."""
 
 
 def make_driver(name: str) -> Driver:
     """Build the driver called ``name``: ``expert`` or ``package.module:callable`` (a class or factory)."""
     if name == EXPERT:
         try:
-            from gym_parking.expert import ParkingExpert
+            from gym_parking.expert.expert import ParkingExpert
         except ImportError as err:
             raise ExpertUnavailableError(
-                "The parking expert is not available: `from gym_parking.expert import ParkingExpert` failed "
+                "The parking expert is not available: `from gym_parking.expert.expert import ParkingExpert` failed "
                 f"({err}). The recorder needs it to drive the episodes."
             ) from err
-        # The recorder snaps every control itself; asking the expert to snap too keeps its internal state (what
-        # it believes it commanded) equal to what the env executes.
-        try:
-            return ParkingExpert(snap=True)
-        except TypeError:
-            return ParkingExpert()
+        # The expert snaps its own control to the dataset's bins, so what it believes it commanded is what the env
+        # executes (the recorder snaps again, which leaves a snapped value unchanged).
+        return ParkingExpert(snap=DEFAULT_ACTION_BINS)
     module_name, sep, attr = name.partition(":")
     if not sep or not module_name or not attr:
         raise ValueError(f"Driver must be 'expert' or 'module:callable', got {name!r}")

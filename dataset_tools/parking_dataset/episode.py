@@ -51,7 +51,9 @@ def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
     ):
         raise ValueError(f"The recorded BEV grid must be centred on the ego car, got {BEV_GT_SPEC}")
     if settings.depth and (settings.image_size[0] % DEPTH_STRIDE or settings.image_size[1] % DEPTH_STRIDE):
-        raise ValueError(f"--depth needs an image size divisible by {DEPTH_STRIDE}, got {settings.image_size}")
+        raise ValueError(
+            f"--depth needs an image size divisible by {DEPTH_STRIDE}, got {settings.image_size}"
+        )
     return ParkingEnv(
         scenario=scenario,
         render_mode=None,
@@ -85,6 +87,8 @@ class EpisodeOutcome:
     final_pose: list[float]
     collided_with: list[str]
     max_pedestrians_seen: int
+    driver_stats: dict[str, float]
+    """What the driver reports about itself (the expert: planning and acting time, re-plans, pedestrian holds)."""
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -98,7 +102,9 @@ class EpisodeRecording:
     outcome: EpisodeOutcome
 
 
-def downsample_depth(depth: np.ndarray, stride: int = DEPTH_STRIDE, max_depth: float = DEPTH_MAX_M) -> np.ndarray:
+def downsample_depth(
+    depth: np.ndarray, stride: int = DEPTH_STRIDE, max_depth: float = DEPTH_MAX_M
+) -> np.ndarray:
     """(C, H, W) metric z-depth -> (C, H/stride, W/stride): nearest surface per block, 0 where none within range."""
     c, h, w = depth.shape
     blocks = depth.reshape(c, h // stride, stride, w // stride, stride).min(axis=(2, 4))
@@ -138,6 +144,17 @@ def pedestrian_future(
     mask = current_mask[idx] * valid[..., None]
     out = np.stack([ex, ey, mask], axis=-1) * mask[..., None]  # zero rows where absent
     return out.transpose(0, 2, 1, 3).astype(np.float32)  # (T, K, F, 3)
+
+
+DRIVER_STATS = {"plan_time": "plan_time_s", "act_time": "act_time_s", "replans": "replans", "holds": "holds"}
+"""Attributes of the expert read after an episode, and their names in the episode record."""
+
+
+def driver_stats(driver: Driver) -> dict[str, float]:
+    """The driver's own per-episode figures, where it exposes them (scripted test drivers need not)."""
+    return {
+        name: float(getattr(driver, attr)) for attr, name in DRIVER_STATS.items() if hasattr(driver, attr)
+    }
 
 
 def _pose(env: ParkingEnv) -> np.ndarray:
@@ -209,6 +226,7 @@ def rollout(
         final_pose=[float(v) for v in _pose(env)],
         collided_with=list(info_end.get("collided_with", [])),
         max_pedestrians_seen=peak_peds,
+        driver_stats=driver_stats(driver),
     )
     if not all(math.isfinite(v) for v in (outcome.position_error, outcome.orientation_error)):
         raise ValueError(f"Non-finite final errors for seed {seed}: {outcome}")

@@ -16,6 +16,7 @@ import logging
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
@@ -135,13 +136,15 @@ def merge_segments(
         data_files_size_in_mb=data_files_size_in_mb,
         video_files_size_in_mb=video_files_size_in_mb,
     )
-    import pandas as pd
-
     unique_tasks = pd.concat([m.tasks for m in all_metadata]).index.unique()
-    dst.tasks = pd.DataFrame({"task_index": range(len(unique_tasks))}, index=pd.Index(unique_tasks, name="task"))
+    dst.tasks = pd.DataFrame(
+        {"task_index": range(len(unique_tasks))}, index=pd.Index(unique_tasks, name="task")
+    )
     dst.episodes = {}
     meta_idx = {"chunk": 0, "file": 0}
-    videos_idx = {key: {"chunk": 0, "file": 0, "latest_duration": 0, "episode_duration": 0} for key in video_keys}
+    videos_idx = {
+        key: {"chunk": 0, "file": 0, "latest_duration": 0, "episode_duration": 0} for key in video_keys
+    }
     appender = _DataAppender(out_root, data_files_size_in_mb, chunk_size)
     try:
         for src in all_metadata:

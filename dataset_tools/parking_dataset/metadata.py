@@ -88,7 +88,10 @@ def expert_figures(episodes: list[dict[str, Any]], rejected: list[dict[str, Any]
         "success_rate": float(np.mean([a["is_success"] for a in attempts])) if attempts else 0.0,
         "terminations": dict(Counter(str(a["termination"]) for a in attempts)),
         "rejection_reasons": dict(
-            Counter(r["reason"] if r["reason"].startswith("termination") else r["reason"].split("=")[0] for r in rejected)
+            Counter(
+                r["reason"] if r["reason"].startswith("termination") else r["reason"].split("=")[0]
+                for r in rejected
+            )
         ),
     }
     if episodes:

@@ -85,7 +85,9 @@ class _Progress:
     """A tqdm bar over kept episodes, fed by the workers through a queue (read by a thread of the main process)."""
 
     def __init__(self, total: int, done: int, frames_done: int, enabled: bool) -> None:
-        self.bar = tqdm(total=total, initial=done, unit="ep", desc="recording", disable=not enabled, smoothing=0.1)
+        self.bar = tqdm(
+            total=total, initial=done, unit="ep", desc="recording", disable=not enabled, smoothing=0.1
+        )
         self.frames = frames_done
         self.new_frames = 0
         self.rejected = 0
@@ -224,7 +226,9 @@ def record_dataset(settings: RecordSettings, options: RecordOptions) -> RecordRe
     )
 
 
-def _jobs(pending: list[Segment], settings: RecordSettings, options: RecordOptions, store: ShardStore) -> list[SegmentJob]:
+def _jobs(
+    pending: list[Segment], settings: RecordSettings, options: RecordOptions, store: ShardStore
+) -> list[SegmentJob]:
     return [
         SegmentJob(s, settings, store.partial_dir(s), store.segment_dir(s), options.repo_id) for s in pending
     ]
@@ -269,7 +273,9 @@ def _run_segments(
     ctx = mp.get_context("spawn")
     q = ctx.Queue()
     progress.listen(q)
-    pool = ProcessPoolExecutor(max_workers=min(options.workers, len(jobs)), mp_context=ctx, initializer=init_worker, initargs=(q,))
+    pool = ProcessPoolExecutor(
+        max_workers=min(options.workers, len(jobs)), mp_context=ctx, initializer=init_worker, initargs=(q,)
+    )
     futures = {pool.submit(record_segment, job): job for job in jobs}
     try:
         remaining = set(futures)

@@ -48,7 +48,9 @@ class QualityFilter:
     require_success: bool = True
     """Keep only episodes that ended with the env's success (stopped in the slot for the hold time)."""
 
-    def rejection_reason(self, termination: str | None, position_error: float, orientation_error: float) -> str | None:
+    def rejection_reason(
+        self, termination: str | None, position_error: float, orientation_error: float
+    ) -> str | None:
         """Why an episode with this outcome is rejected, or None when it is kept."""
         if self.require_success and termination != "success":
             return f"termination={termination or 'none'}"
@@ -94,7 +96,9 @@ class RecordSettings:
         if self.max_attempts < 1:
             raise ValueError(f"max_attempts must be >= 1, got {self.max_attempts}")
         if self.max_steps is not None and self.max_steps < 2:
-            raise ValueError(f"max_steps must be >= 2 (LeRobot needs 2 frames for stats), got {self.max_steps}")
+            raise ValueError(
+                f"max_steps must be >= 2 (LeRobot needs 2 frames for stats), got {self.max_steps}"
+            )
 
     def episodes_per_scenario(self) -> dict[str, int]:
         """The total split as evenly as possible across scenarios (earlier scenarios get the remainder)."""
@@ -137,15 +141,17 @@ def plan_slots(settings: RecordSettings) -> list[EpisodeSlot]:
     """All episode slots in dataset order: the scenarios one after the other."""
     slots: list[EpisodeSlot] = []
     for scenario, n in settings.episodes_per_scenario().items():
-        slots.extend(EpisodeSlot(len(slots) + i, scenario) for i in range(n))
+        start = len(slots)
+        slots.extend(EpisodeSlot(start + i, scenario) for i in range(n))
     return slots
 
 
 def default_segment_episodes(episodes: int, workers: int) -> int:
-    """Episodes per segment: about 4 segments per worker, at most 16 episodes each.
+    """Episodes per segment: about 4 segments per worker, at most 40 episodes each (34 for the paper's 272 on 2).
 
-    A segment is the unit of resume (an interrupted run loses at most the segments being written) and of merging
-    (LeRobot's aggregation costs about a second per source dataset), so it trades lost work against merge time.
+    A segment is the unit of resume (an interrupted run loses at most the segments being written, about 1.5 minutes
+    of work each at the paper's size) and of merging (LeRobot's aggregation costs about 2 s per source dataset), so
+    its size trades lost work against merge time.
     """
     per_worker = math.ceil(episodes / max(1, workers))
-    return max(1, min(16, math.ceil(per_worker / 4)))
+    return max(1, min(40, math.ceil(per_worker / 4)))

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import os
 import shutil
-from collections import Counter
 import time
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,10 +27,32 @@ from .shards import PROGRESS, SEGMENT_RECORD, Segment, write_json_atomic
 _progress_queue = None
 
 
+class QualityFilterError(RuntimeError):
+    """An episode slot found no seed whose episode passes the quality filter."""
+
+
+def quiet_libraries() -> None:
+    """Silence the per-episode chatter of the encoder (SVT-AV1), libav, LeRobot and datasets; keep errors."""
+    import logging
+
+    import av.logging
+    import datasets
+
+    os.environ.setdefault("SVT_LOG", "1")  # SVT-AV1 reads it when an encoder starts: errors only
+    av.logging.set_level(av.logging.ERROR)
+    # LeRobot hands logging back to FFmpeg's own printer after each file (restore_default_callback), which then
+    # prints at FFmpeg's level: lower that too.
+    av.logging.set_libav_level(av.logging.ERROR)
+    datasets.disable_progress_bars()
+    for name in ("lerobot", "libav"):
+        logging.getLogger(name).setLevel(logging.WARNING)
+
+
 def init_worker(queue: Any) -> None:
     """Process-pool initializer: remember where to report progress; keep each worker on one core."""
     global _progress_queue
     _progress_queue = queue
+    quiet_libraries()
     # Two workers on two cores: nested thread pools (OpenCV in the renderer, torch) only add contention.
     import cv2
     import torch
@@ -79,7 +101,7 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
         outcomes, the rejected seeds with the reason, frame count and timings.
 
     Raises:
-        RuntimeError: a slot found no episode that passes the quality filter within ``max_attempts`` seeds.
+        QualityFilterError: a slot found no episode that passes the quality filter within ``max_attempts`` seeds.
     """
     settings = job.settings
     started = time.perf_counter()
@@ -116,7 +138,9 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
                 outcome.termination, outcome.position_error, outcome.orientation_error
             )
             if reason is not None:
-                rejected.append({"episode_index": slot.index, "attempt": attempt, "reason": reason, **outcome.to_dict()})
+                rejected.append(
+                    {"episode_index": slot.index, "attempt": attempt, "reason": reason, **outcome.to_dict()}
+                )
                 _report("rejected", episode_index=slot.index, seed=seed, reason=reason)
                 continue
             t0 = time.perf_counter()
@@ -134,7 +158,7 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
             break
         else:
             counts = Counter(_reason_kind(r["reason"]) for r in rejected if r["episode_index"] == slot.index)
-            raise RuntimeError(
+            raise QualityFilterError(
                 f"Episode {slot.index} ({slot.scenario}): none of {settings.max_attempts} seeds passed the quality "
                 f"filter ({settings.quality}); rejections: {dict(counts)}"
             )

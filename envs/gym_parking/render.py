@@ -5,19 +5,22 @@ slot), the scene's boxes extruded to their height with flat-shaded faces, pedest
 and a sky above the horizon. Images are true pinhole projections with the intrinsics and extrinsics of ``rig.py``, so
 lifting a pixel with those matrices lands on the world point it shows (up to the rasteriser's half pixel).
 
-How (see docs/rendering.md for the long form):
+How (docs/rendering.md has the long form and the speed figures):
 
-- Ground: one top-down texture per scene (``GROUND_RESOLUTION`` m/px) warped into each camera with the ground-plane
-  homography (``cv2.warpPerspective``). The cameras have no roll and ride on the flat ground, so the horizon is a fixed
-  image row per camera: the rows above it are copied from a precomputed sky band, only the rows below are warped, and
-  the ground's z-depth is a constant image per camera.
-- Objects: every box and pedestrian is a convex prism made of planar quads. Per frame all vertices go to all cameras in
-  one matrix product; faces are culled (back faces, beyond ``max_range``, outside the view frustum), sorted far to
-  near by the 2D distance from the camera to the object's footprint (painter's algorithm) and filled with
-  ``cv2.fillConvexPoly`` in fixed point. Faces crossing the near plane are clipped (Sutherland-Hodgman) in camera
-  coordinates. Long walls and kerbs are cut into pieces of at most ``_MAX_PIECE`` m so the painter's order holds.
-- Depth (optional): the same fills also write a face id image; depth is then evaluated per pixel from the id's face
-  plane (``1/z`` is affine in the pixel coordinates), so depth and colour always describe the same surface.
+- Ground: one top-down texture per scene (``GROUND_RESOLUTION`` m/px: asphalt, lines, the T). The cameras have no
+  roll and ride rigidly on the flat ground, so each camera's horizon is a fixed image row and the ego-frame ground
+  point seen by every pixel below it is a constant: per frame one affine map (``cv2.transform``) takes those points
+  to texture coordinates and ``cv2.remap`` samples the texture (bilinear). The rows above the horizon are copied from
+  a precomputed sky band; rays that point up never reach the ground lookup.
+- Objects: every box and pedestrian is a convex prism made of planar quads. Per frame one matrix product takes all
+  vertices to all cameras (camera coordinates, fixed-point pixels, frustum-plane distances); faces are culled (back
+  faces, beyond ``max_range``, outside the view frustum by outcodes, edge-on slivers), sorted far to near by the 2D
+  distance from the camera to the object's footprint (painter's algorithm) and filled with ``cv2.fillConvexPoly``.
+  Faces crossing the near plane are clipped (Sutherland-Hodgman) in camera coordinates. Long walls and kerbs are cut
+  into pieces of at most ``_MAX_PIECE`` m so that the painter's order holds for them too.
+- Depth (optional): the same fills also write a face id image; depth is evaluated per pixel from the plane of that
+  face (``1/z`` is affine in the pixel coordinates; id 0 is the ground plane), so depth and colour always describe
+  the same surface.
 
 The ego car is not drawn in its own cameras.
 """
@@ -26,6 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -65,6 +69,8 @@ _DEFAULT_EGO = VehicleParams()
 _SHIFT = 4
 """Fractional bits of the fixed-point vertices given to OpenCV's fillers (1/16 px)."""
 _ONE = float(1 << _SHIFT)
+_NCOL = 10
+"""Per-vertex, per-camera quantities of a frame (see ``SceneRenderer._camera_columns``)."""
 _BEV_SHRINK = 0.75
 """Share of the filler's half-cell overdraw taken off BEV rectangles: measured on random rectangles, it balances the
 cells set outside against those missed inside (so BEV areas are unbiased, boundaries right to within a cell)."""
@@ -111,17 +117,6 @@ def camera_pose_world(cam: CameraSpec, ego_pose: tuple[float, float, float]) -> 
     return rz @ ext[:3, :3], np.array([ego_pose[0], ego_pose[1], 0.0]) + rz @ ext[:3, 3]
 
 
-def world_to_camera(points: np.ndarray, rot_cw: np.ndarray, pos_cw: np.ndarray) -> np.ndarray:
-    """World points (N, 3) to the camera frame (N, 3) of a camera with rotation ``rot_cw`` and position ``pos_cw``."""
-    return (np.asarray(points, dtype=np.float64) - pos_cw) @ rot_cw
-
-
-def project_camera_points(points_cam: np.ndarray, k: np.ndarray) -> np.ndarray:
-    """Pinhole projection of camera-frame points (N, 3) with z > 0 to pixels (N, 2) (centres at integer + 0.5)."""
-    p = np.asarray(points_cam, dtype=np.float64)
-    return p[:, :2] / p[:, 2:3] * np.array([k[0, 0], k[1, 1]]) + np.array([k[0, 2], k[1, 2]])
-
-
 def clip_polygon_near(poly_cam: np.ndarray, near: float = NEAR_PLANE) -> np.ndarray:
     """Sutherland-Hodgman clip of a planar polygon (K, 3) in camera coordinates to the half-space z >= ``near``.
 
@@ -152,14 +147,6 @@ def ground_ray_z(cam: CameraSpec, width: int, height: int) -> np.ndarray:
     # Only the third row of R @ K^-1 matters: z = a u + b v + c.
     row = r[2] @ k_inv
     return row[0] * u[None, :] + row[1] * v[:, None] + row[2]
-
-
-def ground_depth_map(cam: CameraSpec, width: int, height: int) -> np.ndarray:
-    """float32 (H, W) z-depth of the flat ground seen by each pixel; ``MAX_DEPTH`` above the horizon (and capped)."""
-    rz = ground_ray_z(cam, width, height)
-    with np.errstate(divide="ignore"):
-        d = np.where(rz < 0.0, -cam.position[2] / rz, MAX_DEPTH)
-    return np.minimum(d, MAX_DEPTH).astype(np.float32)
 
 
 def pixel_ground_points(cam: CameraSpec, width: int, height: int, max_dist: float = 5000.0) -> np.ndarray:
@@ -240,25 +227,43 @@ def line_polygon(a: tuple[float, float], b: tuple[float, float], width: float) -
     return np.array([pa - n, pb - n, pb + n, pa + n])
 
 
-def paint_ground(scene: Scene, res: float = GROUND_RESOLUTION, margin: float = GROUND_MARGIN):
+def paint_ground(
+    scene: Scene, res: float = GROUND_RESOLUTION, margin: float = GROUND_MARGIN
+) -> tuple[np.ndarray, GroundFrame]:
     """Top-down ground texture of a scene: uint8 (rows, cols, 3) RGB and its ``GroundFrame``.
 
     Asphalt inside ``scene.bounds``, ``OUTSIDE`` in the margin, the white lines of ``scene.lines`` and the red T of the
-    target slot, anti-aliased.
+    target slot, anti-aliased. The lines depend only on the layout, which episodes share: they are painted once per
+    layout (a small cache) and only the T is painted per scene.
     """
-    x_min, y_min, x_max, y_max = scene.bounds
+    key = (
+        tuple(scene.bounds),
+        tuple(map(tuple, map(np.ravel, scene.lines))),
+        float(scene.line_width),
+        res,
+        margin,
+    )
+    base, frame = _painted_layout(key)
+    tex = base.copy()
+    for poly in target_marking(scene.target):
+        cv2.fillConvexPoly(tex, frame.to_fixed(poly), TARGET_RED, cv2.LINE_AA, _SHIFT)
+    return tex, frame
+
+
+@lru_cache(maxsize=4)
+def _painted_layout(key: tuple) -> tuple[np.ndarray, GroundFrame]:
+    """Asphalt, margin and lines of a layout (see ``paint_ground``); read-only, shared between scenes."""
+    (x_min, y_min, x_max, y_max), lines, line_width, res, margin = key
     x0, y0, x1, y1 = x_min - margin, y_min - margin, x_max + margin, y_max + margin
     frame = GroundFrame(x0, y1, res, int(math.ceil((x1 - x0) / res)), int(math.ceil((y1 - y0) / res)))
     tex = np.empty((frame.rows, frame.cols, 3), dtype=np.uint8)
     tex[:] = OUTSIDE
     inside = np.array([[x_min, y_min], [x_max, y_min], [x_max, y_max], [x_min, y_max]])
     cv2.fillConvexPoly(tex, frame.to_fixed(inside), ASPHALT, cv2.LINE_8, _SHIFT)
-    for a, b in scene.lines:
-        cv2.fillConvexPoly(
-            tex, frame.to_fixed(line_polygon(a, b, scene.line_width)), LINE_WHITE, cv2.LINE_AA, _SHIFT
-        )
-    for poly in target_marking(scene.target):
-        cv2.fillConvexPoly(tex, frame.to_fixed(poly), TARGET_RED, cv2.LINE_AA, _SHIFT)
+    for ax, ay, bx, by in lines:
+        poly = line_polygon((ax, ay), (bx, by), line_width)
+        cv2.fillConvexPoly(tex, frame.to_fixed(poly), LINE_WHITE, cv2.LINE_AA, _SHIFT)
+    tex.flags.writeable = False
     return tex, frame
 
 
@@ -374,8 +379,6 @@ class _Camera:
     """First image row that sees the ground; rows above it are sky."""
     ground_ego: np.ndarray
     """float32 (H - horizon_row, W, 2) ego-frame ground point of each ground pixel."""
-    ground_depth: np.ndarray
-    """float32 (H, W) z-depth of the ground (``MAX_DEPTH`` in the sky)."""
     sky: np.ndarray
     """uint8 (horizon_row, W, 3) sky band."""
     xn: np.ndarray
@@ -384,12 +387,50 @@ class _Camera:
     """(H,) normalised image y of the pixel centres."""
 
 
+@lru_cache(maxsize=32)
+def _make_camera(spec: CameraSpec, w: int, h: int) -> _Camera:
+    """The per-camera constants. They depend on the camera and the image size only, so renderers share them (cached,
+    read-only)."""
+    if spec.position[2] <= 0:
+        raise ValueError(f"Camera {spec.name!r} must be above the ground, got z = {spec.position[2]}.")
+    k = spec.intrinsics(w, h)
+    ground = ground_ray_z(spec, w, h) < 0.0
+    # CameraSpec has no roll, so whether a pixel sees the ground depends on its row only, and the ground rows are
+    # the bottom ones (the camera's down axis points down for any pitch within +-90 degrees).
+    rows = ground.any(axis=1)
+    horizon_row = int(np.argmax(rows)) if rows.any() else h
+    if not (np.array_equal(rows, ground.all(axis=1)) and rows[horizon_row:].all()):
+        raise ValueError(
+            f"Camera {spec.name!r}: the horizon is not a row boundary; only roll-free rigs work."
+        )
+    # Sky: from the horizon colour at the horizon to the zenith colour straight up, by ray elevation.
+    rot = spec.rotation_cam_to_ego()
+    v = np.arange(horizon_row) + 0.5
+    dirs = rot @ np.linalg.inv(k) @ np.stack([np.full_like(v, w / 2.0), v, np.ones_like(v)])
+    elev = np.clip(dirs[2] / np.linalg.norm(dirs, axis=0), 0.0, 1.0) ** 0.6
+    band = (1.0 - elev)[:, None] * np.array(SKY_HORIZON) + elev[:, None] * np.array(SKY_ZENITH)
+    sky = np.repeat(np.rint(band).astype(np.uint8)[:, None, :], w, axis=1)
+    cam = _Camera(
+        spec=spec,
+        k=k,
+        horizon_row=horizon_row,
+        ground_ego=np.ascontiguousarray(pixel_ground_points(spec, w, h)[horizon_row:], dtype=np.float32),
+        sky=np.ascontiguousarray(sky),
+        xn=((np.arange(w) + 0.5 - k[0, 2]) / k[0, 0]).astype(np.float32),
+        yn=((np.arange(h) + 0.5 - k[1, 2]) / k[1, 1]).astype(np.float32),
+    )
+    for a in (cam.k, cam.ground_ego, cam.sky, cam.xn, cam.yn):
+        a.flags.writeable = False
+    return cam
+
+
 class SceneRenderer:
     """Renders one static ``Scene`` (plus the ego pose and pedestrians of each frame) for the rig and the BEV.
 
     Everything that depends only on the scene and the rig is built once here: the ground texture, the prism
-    vertices, faces, normals and shaded colours of all boxes, each camera's horizon row, sky band, ground points and
-    ground depth. A renderer is tied to its scene: make a new one when the scene changes.
+    vertices, faces, normals and shaded colours of all boxes, each camera's horizon row, sky band and ground points.
+    A renderer is tied to its scene: make a new one when the scene changes. Not thread-safe (it reuses frame
+    buffers).
     """
 
     def __init__(
@@ -422,7 +463,7 @@ class SceneRenderer:
         self.max_range = float(max_range)
         self._ground, self._ground_frame = paint_ground(scene, ground_resolution)
         self._ground_from_world = self._ground_frame.world_to_pixel()
-        self._cams = [self._make_camera(c) for c in self.rig]
+        self._cams = [_make_camera(c, self.width, self.height) for c in self.rig]
         ext = np.stack([c.extrinsics() for c in self.rig])
         self._rot_ce = ext[:, :3, :3]
         self._pos_ce = ext[:, :3, 3]
@@ -430,11 +471,7 @@ class SceneRenderer:
         self._focal = k[:, [0, 1], [0, 1]]  # (C, 2) fx, fy
         # (C, 2) principal point in OpenCV's drawing coordinates, where pixel centres are at integers.
         self._centre = k[:, [0, 1], [2, 2]] - 0.5
-        # Frustum half-widths (x / z, y / z) with one pixel of slack: OpenCV's filler covers pixels whose centre is up
-        # to about half a pixel outside a polygon.
-        self._tan = np.stack(
-            [(self.width / 2.0 + 1.0) / k[:, 0, 0], (self.height / 2.0 + 1.0) / k[:, 1, 1]], axis=1
-        )
+        self._cam_cols = self._camera_columns(k)
         self._build_boxes()
         self._build_pedestrian_template()
         self._ped_capacity = -1
@@ -443,71 +480,58 @@ class SceneRenderer:
         self._top_cache: dict[int, np.ndarray] = {}
 
     # ------------------------------------------------------------------------------------------------ set-up
-    def _make_camera(self, spec: CameraSpec) -> _Camera:
-        w, h = self.width, self.height
-        if spec.position[2] <= 0:
-            raise ValueError(f"Camera {spec.name!r} must be above the ground, got z = {spec.position[2]}.")
-        k = spec.intrinsics(w, h)
-        ground = ground_ray_z(spec, w, h) < 0.0
-        # CameraSpec has no roll, so whether a pixel sees the ground depends on its row only, and the ground rows are
-        # the bottom ones (the camera's down axis points down for any pitch within +-90 degrees).
-        rows = ground.any(axis=1)
-        horizon_row = int(np.argmax(rows)) if rows.any() else h
-        if not (np.array_equal(rows, ground.all(axis=1)) and rows[horizon_row:].all()):
-            raise ValueError(
-                f"Camera {spec.name!r}: the horizon is not a row boundary; only roll-free rigs work."
-            )
-        # Sky: from the horizon colour at the horizon to the zenith colour straight up, by ray elevation.
-        rot = spec.rotation_cam_to_ego()
-        v = np.arange(horizon_row) + 0.5
-        dirs = rot @ np.linalg.inv(k) @ np.stack([np.full_like(v, w / 2.0), v, np.ones_like(v)])
-        elev = np.clip(dirs[2] / np.linalg.norm(dirs, axis=0), 0.0, 1.0) ** 0.6
-        band = (1.0 - elev)[:, None] * np.array(SKY_HORIZON) + elev[:, None] * np.array(SKY_ZENITH)
-        sky = np.repeat(np.rint(band).astype(np.uint8)[:, None, :], w, axis=1)
-        return _Camera(
-            spec=spec,
-            k=k,
-            horizon_row=horizon_row,
-            ground_ego=np.ascontiguousarray(pixel_ground_points(spec, w, h)[horizon_row:], dtype=np.float32),
-            ground_depth=ground_depth_map(spec, w, h),
-            sky=np.ascontiguousarray(sky),
-            xn=((np.arange(w) + 0.5 - k[0, 2]) / k[0, 0]).astype(np.float32),
-            yn=((np.arange(h) + 0.5 - k[1, 2]) / k[1, 1]).astype(np.float32),
-        )
+    def _camera_columns(self, k: np.ndarray) -> np.ndarray:
+        """Per camera, the affine map (C, 4, _NCOL) from camera-frame (x, y, z, 1) to the per-vertex quantities of a
+        frame: x, y, z; u and v times z in OpenCV fixed point; and the signed distances to the five planes of the view
+        frustum (near, right, left, bottom, top), negative outside.
+
+        The frustum is one pixel wider than the image on each side: OpenCV's filler covers pixels whose centre is up
+        to about half a pixel outside a polygon.
+        """
+        cols = np.zeros((len(k), 4, _NCOL))
+        tan_x = (self.width / 2.0 + 1.0) / k[:, 0, 0]
+        tan_y = (self.height / 2.0 + 1.0) / k[:, 1, 1]
+        cols[:, 0, 0] = cols[:, 1, 1] = cols[:, 2, 2] = 1.0
+        cols[:, 0, 3] = self._focal[:, 0] * _ONE
+        cols[:, 2, 3] = self._centre[:, 0] * _ONE
+        cols[:, 1, 4] = self._focal[:, 1] * _ONE
+        cols[:, 2, 4] = self._centre[:, 1] * _ONE
+        cols[:, 2, 5], cols[:, 3, 5] = 1.0, -NEAR_PLANE
+        cols[:, 0, 6], cols[:, 2, 6] = -1.0, tan_x
+        cols[:, 0, 7], cols[:, 2, 7] = 1.0, tan_x
+        cols[:, 1, 8], cols[:, 2, 8] = -1.0, tan_y
+        cols[:, 1, 9], cols[:, 2, 9] = 1.0, tan_y
+        return cols
 
     def _build_boxes(self) -> None:
         pieces = [p for b in self.scene.boxes for p in split_box(b)]
         n = len(pieces)
+        geo = np.array(
+            [(b.x, b.y, b.yaw, b.length / 2.0, b.width / 2.0, b.height) for b, _ in pieces]
+        ).reshape(-1, 6)
+        colour = np.array([b.color for b, _ in pieces], dtype=np.float64).reshape(-1, 3)
+        # Faces to draw: the top always, the sides unless they touch a neighbouring piece (footprint side order).
+        drawn = np.c_[np.ones(n, dtype=bool), ~np.array([o for _, o in pieces], dtype=bool).reshape(-1, 4)]
+        cos, sin = np.cos(geo[:, 2]), np.sin(geo[:, 2])
+        # Footprint corners counter-clockwise from rear-right, as vehicle.footprint, for all pieces at once.
+        lx = np.array([-1.0, 1.0, 1.0, -1.0]) * geo[:, 3:4]
+        ly = np.array([-1.0, -1.0, 1.0, 1.0]) * geo[:, 4:5]
         verts = np.zeros((n, 8, 3))
-        centre = np.zeros((n, 2))
-        yaw = np.zeros(n)
-        half = np.zeros((n, 2))
-        faces, face_obj, base = [], [], []
-        for i, (b, open_sides) in enumerate(pieces):
-            fp = footprint(b.x, b.y, b.yaw, b.length, b.width)
-            verts[i, :4, :2] = fp
-            verts[i, 4:, :2] = fp
-            verts[i, 4:, 2] = b.height
-            centre[i] = (b.x, b.y)
-            yaw[i] = b.yaw
-            half[i] = (b.length / 2.0, b.width / 2.0)
-            for f, idx in enumerate(_BOX_FACES):
-                if f >= 1 and open_sides[f - 1]:  # face 0 is the top, faces 1-4 the sides in footprint order
-                    continue
-                faces.append(idx + 8 * i)
-                face_obj.append(i)
-                base.append(b.color)
+        verts[:, :4, 0] = verts[:, 4:, 0] = geo[:, 0:1] + lx * cos[:, None] - ly * sin[:, None]
+        verts[:, :4, 1] = verts[:, 4:, 1] = geo[:, 1:2] + lx * sin[:, None] + ly * cos[:, None]
+        verts[:, 4:, 2] = geo[:, 5:6]
         self._box_verts = verts.reshape(-1, 3)
-        self._box_faces = np.array(faces, dtype=np.int64).reshape(-1, 4)
-        self._box_face_obj = np.array(face_obj, dtype=np.int64)
+        faces = _BOX_FACES[None] + 8 * np.arange(n)[:, None, None]  # (n, 5, 4)
+        self._box_faces = faces[drawn].reshape(-1, 4)
+        self._box_face_obj = np.broadcast_to(np.arange(n)[:, None], drawn.shape)[drawn]
         self._box_normals = _face_normals(self._box_verts, self._box_faces) if n else np.zeros((0, 3))
         # A face is visible from camera position c when n . c > n . v0 (c on its outer side).
         self._box_offsets = np.einsum("fj,fj->f", self._box_normals, self._box_verts[self._box_faces[:, 0]])
-        self._box_colours = shaded_colours(np.array(base).reshape(-1, 3), self._box_normals)
-        self._box_centre = centre
-        self._box_cos = np.cos(yaw)
-        self._box_sin = np.sin(yaw)
-        self._box_half = half
+        self._box_colours = shaded_colours(colour[self._box_face_obj], self._box_normals)
+        self._box_centre = geo[:, :2]
+        self._box_cos = cos
+        self._box_sin = sin
+        self._box_half = geo[:, 3:5]
 
     def _build_pedestrian_template(self) -> None:
         verts, faces, normals, colours, part = _pedestrian_template()
@@ -537,6 +561,7 @@ class SceneRenderer:
         self._normals = np.concatenate([self._box_normals, np.tile(self._ped_normals, (cap, 1))])
         self._offsets = np.concatenate([self._box_offsets, np.zeros(cap * nf)])
         self._colours = np.concatenate([self._box_colours, np.tile(self._ped_colours, (cap, 1))])
+        self._face_cols = [np.ascontiguousarray(self._faces[:, j]) for j in range(4)]
         self._ped_capacity = cap
 
     def _frame_geometry(self, peds: np.ndarray) -> tuple[int, int]:
@@ -548,7 +573,7 @@ class SceneRenderer:
         self._ensure_capacity(m)
         nv, nf = len(self._ped_verts), len(self._ped_faces)
         block = self._verts[nbv : nbv + m * nv].reshape(m, nv, 3)
-        np.add(self._ped_verts[None], 0.0, out=block)
+        block[:] = self._ped_verts
         block[..., :2] += peds[:, None, :]
         # n . (v + p) = n . v + n_xy . p_xy for the translated prisms.
         off = self._offsets[nbf : nbf + m * nf].reshape(m, nf)
@@ -641,40 +666,37 @@ class SceneRenderer:
         nv, nf = self._frame_geometry(peds)
         verts, faces = self._verts[:nv], self._faces[:nf]
         n_cam = len(self._cams)
-        # Every vertex into every camera at once: p_cam = (p - pos) R = p R - pos R.
-        rcat = rot.transpose(1, 0, 2).reshape(3, 3 * n_cam)
-        pc = (verts @ rcat).reshape(nv, n_cam, 3).transpose(1, 0, 2) - np.einsum("cj,cjk->ck", pos, rot)[
-            :, None
-        ]
-        z = pc[..., 2]
-        # Outcodes (Cohen-Sutherland): bit 0 behind the near plane, bits 1-4 outside a side of the frustum. A convex
-        # face is outside the view when all its vertices share a bit; it needs near clipping when any has bit 0.
-        tx = self._tan[:, 0:1] * z
-        ty = self._tan[:, 1:2] * z
-        code = (
-            (z < NEAR_PLANE).view(np.uint8)
-            | ((pc[..., 0] > tx).view(np.uint8) << 1)
-            | ((pc[..., 0] < -tx).view(np.uint8) << 2)
-            | ((pc[..., 1] > ty).view(np.uint8) << 3)
-            | ((pc[..., 1] < -ty).view(np.uint8) << 4)
+        # One product takes every vertex to every camera's quantities: p_cam = (p - pos) R, then the affine columns.
+        lin = np.einsum("cij,cjk->cik", rot, self._cam_cols[:, :3])  # (C, 3, K)
+        off = self._cam_cols[:, 3] - np.einsum("cj,cjk->ck", pos, lin)  # (C, K)
+        q = (verts @ lin.transpose(1, 0, 2).reshape(3, -1)).reshape(nv, n_cam, _NCOL) + off  # (V, C, K)
+        # Outcodes (Cohen-Sutherland), one bit per frustum plane (bit 0: near). A convex face is outside the view
+        # when all its vertices share a bit; it needs near clipping when any has bit 0.
+        code = np.packbits(q[..., 5:] < 0.0, axis=-1, bitorder="little")[..., 0]  # (V, C)
+        f0, f1, f2, f3 = (
+            self._face_cols[0][:nf],
+            self._face_cols[1][:nf],
+            self._face_cols[2][:nf],
+            self._face_cols[3][:nf],
         )
-        fcode = code[:, faces]  # (C, F, 4)
-        inside = np.bitwise_and.reduce(fcode, axis=2) == 0
-        clip = (np.bitwise_or.reduce(fcode, axis=2) & 1).astype(bool)
-        facing = (self._normals[:nf] @ pos.T).T > self._offsets[:nf]  # back-face culling
-        dist = self._object_distances(pos[:, :2], peds)[:, self._face_obj[:nf]]  # (C, F) painter's sort key
-        # Pixel coordinates of every vertex; vertices behind the near plane are only used by faces that get clipped
-        # and re-projected.
-        zs = np.maximum(z, NEAR_PLANE)[..., None]
-        uv = pc[..., :2] / zs * self._focal[:, None] + self._centre[:, None]
-        fixed = np.rint(uv * _ONE).astype(np.int32)
+        c0, c1, c2, c3 = code[f0], code[f1], code[f2], code[f3]  # (F, C)
+        inside = (c0 & c1 & c2 & c3) == 0
+        clip = ((c0 | c1 | c2 | c3) & 1).astype(bool)
+        # Pixel coordinates (fixed point) of every vertex; vertices behind the near plane are only used by faces that
+        # get clipped and re-projected.
+        uv = q[..., 3:5] / np.maximum(q[..., 2:3], NEAR_PLANE)
+        fixed = np.rint(uv).astype(np.int32)  # (V, C, 2)
         # Faces seen almost edge-on (a car roof at the camera's height) project to slivers far thinner than a pixel,
         # which the inclusive filler would still paint a pixel wide: skip faces under MIN_FACE_AREA square pixels.
         # The area of a quad is half the cross product of its diagonals.
-        d1 = uv[:, faces[:, 2]] - uv[:, faces[:, 0]]
-        d2 = uv[:, faces[:, 3]] - uv[:, faces[:, 1]]
-        big = np.abs(d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]) >= 2.0 * MIN_FACE_AREA
+        d1, d2 = uv[f2] - uv[f0], uv[f3] - uv[f1]
+        big = np.abs(d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]) >= (2.0 * MIN_FACE_AREA * _ONE * _ONE)
+        facing = self._normals[:nf] @ pos.T > self._offsets[:nf, None]  # back-face culling, (F, C)
+        dist = self._object_distances(pos[:, :2], peds).T[self._face_obj[:nf]]  # (F, C) painter's sort key
         keep = facing & inside & (dist < self.max_range) & (big | clip)
+        # Far to near per camera; culled faces sort to the end.
+        order = np.argsort(np.where(keep, -dist, np.inf), axis=0, kind="stable")
+        counts = keep.sum(axis=0).tolist()
         # Ground: every camera's ground pixels have fixed ego-frame ground points; one affine map (the same for all
         # cameras) takes them to texture coordinates, and remap samples the texture there.
         tex = (self._ground_from_world @ np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]]))[:2]
@@ -694,15 +716,14 @@ class SceneRenderer:
                     borderMode=cv2.BORDER_CONSTANT,
                     borderValue=OUTSIDE,
                 )
-            fidx = np.flatnonzero(keep[ci])
-            fidx = fidx[np.argsort(-dist[ci, fidx], kind="stable")]  # far to near
+            fidx = order[: counts[ci], ci]
             ids = np.zeros((self.height, self.width), dtype=np.int32) if depth else None
             self._fill_faces(
-                img, ids, ci, fixed[ci][faces[fidx]], self._colours[fidx], clip[ci, fidx], fidx, pc[ci]
+                img, ids, ci, fixed[faces[fidx], ci], self._colours[fidx], clip[fidx, ci], fidx, q
             )
             pixels[cam.spec.name] = img
             if depths is not None:
-                depths[cam.spec.name] = self._depth_image(cam, ids, fidx, pc[ci], rot[ci])
+                depths[cam.spec.name] = self._depth_image(cam, ids, fidx, q[:, ci, :3], rot[ci], pos[ci])
         return pixels, depths
 
     def _fill_faces(
@@ -714,18 +735,19 @@ class SceneRenderer:
         colours: np.ndarray,
         clip: np.ndarray,
         fidx: np.ndarray,
-        pc: np.ndarray,
+        q: np.ndarray,
     ) -> None:
-        """Fill faces in the given order (painter's). ``polys`` (F, 4, 2) fixed-point pixels, ``colours`` (F, 3),
-        ``clip`` (F,) faces crossing the near plane, ``fidx`` (F,) their face indices, ``pc`` (V, 3) camera-frame
-        vertices of camera ``ci``. ``ids`` (if given) receives 1 + the position in the list."""
+        """Fill faces in the given order (painter's): ``polys`` (F, 4, 2) fixed-point pixels, ``colours`` (F, 3),
+        ``clip`` (F,) faces crossing the near plane, ``fidx`` (F,) their face indices, ``q`` (V, C, K) the frame's
+        per-vertex quantities (camera-frame x, y, z first). ``ids`` (if given) receives 1 + the position in the list.
+        """
         fill = cv2.fillConvexPoly
         line8 = cv2.LINE_8
         fx, fy = self._focal[ci]
         cx, cy = self._centre[ci]
         for i, (poly, col, needs_clip) in enumerate(zip(polys, colours.tolist(), clip.tolist(), strict=True)):
             if needs_clip:
-                cq = clip_polygon_near(pc[self._faces[fidx[i]]])
+                cq = clip_polygon_near(q[self._faces[fidx[i]], ci, :3])
                 if len(cq) < 3:
                     continue
                 uv = np.stack([cq[:, 0] / cq[:, 2] * fx + cx, cq[:, 1] / cq[:, 2] * fy + cy], axis=1)
@@ -735,27 +757,34 @@ class SceneRenderer:
                 fill(ids, poly, i + 1, line8, _SHIFT)
 
     def _depth_image(
-        self, cam: _Camera, ids: np.ndarray, fidx: np.ndarray, pc: np.ndarray, rot: np.ndarray
+        self,
+        cam: _Camera,
+        ids: np.ndarray,
+        fidx: np.ndarray,
+        pc: np.ndarray,
+        rot: np.ndarray,
+        pos: np.ndarray,
     ) -> np.ndarray:
-        """z-depth (H, W) float32 of what ``_fill_faces`` drew: the ground's, or that of the face plane in ``ids``."""
-        if len(fidx) == 0:
-            return cam.ground_depth.copy()
+        """z-depth (H, W) float32 of what ``_fill_faces`` drew: the plane of the face in ``ids`` (0: the ground).
+
+        A plane n . p = d (camera frame) meets the ray p = z (xn, yn, 1) at 1/z = (n_x xn + n_y yn + n_z) / d, an
+        affine function of the pixel, so one table lookup per pixel and a few array operations give the depth.
+        """
         fv = pc[self._faces[fidx]]  # (F, 4, 3)
-        # Face plane in the camera frame: n . p = d. On the ray p = z (xn, yn, 1): 1/z = (n_x xn + n_y yn + n_z) / d.
-        # Row 0 of the table stands for "no face" and is replaced by the ground below.
         n_c = self._normals[fidx] @ rot  # R^T n for each face
-        table = np.zeros((len(fidx) + 1, 5), dtype=np.float32)
+        table = np.empty((len(fidx) + 1, 5), dtype=np.float32)
+        # Row 0: the ground z = 0, i.e. n = R^T e_z and d = -camera height. Sky pixels get 1/z <= 0.
+        g = rot[2]
+        table[0] = (g[0] / -pos[2], g[1] / -pos[2], g[2] / -pos[2], NEAR_PLANE, MAX_DEPTH)
         table[1:, :3] = n_c / np.einsum("fj,fj->f", n_c, fv[:, 0])[:, None]
+        # Rim pixels may lie just off their face (the filler is inclusive): keep them within the face's z range.
         table[1:, 3] = np.maximum(fv[..., 2].min(axis=1), NEAR_PLANE)
-        table[1:, 4] = np.maximum(fv[..., 2].max(axis=1), NEAR_PLANE)
-        table[0, 2] = table[0, 3] = table[0, 4] = 1.0
+        table[1:, 4] = np.clip(fv[..., 2].max(axis=1), NEAR_PLANE, MAX_DEPTH)
         t = np.take(table, ids, axis=0)  # (H, W, 5); much faster than table[ids]
         inv = t[..., 0] * cam.xn[None, :] + t[..., 1] * cam.yn[:, None] + t[..., 2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            z = np.where(inv > 0.0, 1.0 / inv, t[..., 4])
-        # Rim pixels may lie just off their face (the filler is inclusive): keep them within the face's z range.
-        np.clip(z, t[..., 3], t[..., 4], out=z)
-        return np.where(ids > 0, np.minimum(z, MAX_DEPTH), cam.ground_depth).astype(np.float32)
+        # Floor 1/z a little below 1/MAX_DEPTH so that the sky (1/z <= 0) comes out as exactly MAX_DEPTH after the clip.
+        z = np.reciprocal(np.maximum(inv, np.float32(0.999 / MAX_DEPTH)), out=inv)
+        return np.clip(z, t[..., 3], t[..., 4], out=z)
 
     # ------------------------------------------------------------------------------------------------ BEV
     def render_bev(self, ego_pose: tuple[float, float, float], pedestrians_xy: np.ndarray) -> np.ndarray:
@@ -864,10 +893,12 @@ class SceneRenderer:
             cv2.circle(img, p, r_px << _SHIFT, PED_CLOTHES, -1, aa, _SHIFT)
             cv2.circle(img, p, r_px << _SHIFT, PED_SKIN, max(1, r_px // 3), aa, _SHIFT)
         self._draw_ego(img, frame, x, y, yaw, ego_steer)
+        scale = max(0.3, 0.42 * size / 512)  # about 70 characters per line at any size
+        step = int(round(40 * scale))
         for i, text in enumerate(extra_text or []):
-            org = (6, 18 + 18 * i)
-            cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 3, aa)
-            cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, aa)
+            org = (6, step + step * i)
+            cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), 3, aa)
+            cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, aa)
         return img
 
     def _draw_ego(
@@ -879,6 +910,10 @@ class SceneRenderer:
         c, s = math.cos(yaw), math.sin(yaw)
         rot = np.array([[c, -s], [s, c]])
         origin = np.array([x, y])
+        body = frame.to_fixed(footprint(x, y, yaw, p.length, p.width))
+        cv2.fillConvexPoly(img, body, EGO_COLOUR, aa, _SHIFT)
+        cv2.polylines(img, [body], True, (255, 255, 255), 1, aa, _SHIFT)
+        # Wheels on top of the body (a see-through top view), the front pair turned by the road-wheel angle.
         wheel_l, wheel_w = 0.7, 0.25
         half_track = p.width / 2.0 - 0.2
         axle = p.wheelbase / 2.0
@@ -887,9 +922,6 @@ class SceneRenderer:
                 centre = rot @ np.array([ax, side]) + origin
                 wheel = footprint(centre[0], centre[1], yaw + wheel_yaw, wheel_l, wheel_w)
                 cv2.fillConvexPoly(img, frame.to_fixed(wheel), (20, 20, 20), aa, _SHIFT)
-        body = frame.to_fixed(footprint(x, y, yaw, p.length, p.width))
-        cv2.fillConvexPoly(img, body, EGO_COLOUR, aa, _SHIFT)
-        cv2.polylines(img, [body], True, (255, 255, 255), 1, aa, _SHIFT)
         hl, hw = p.length / 2.0, p.width / 2.0
         arrow = np.array([[hl - 0.2, 0.0], [hl - 1.3, 0.55 * hw], [hl - 1.3, -0.55 * hw]]) @ rot.T + origin
         cv2.fillConvexPoly(img, frame.to_fixed(arrow), (255, 255, 255), aa, _SHIFT)

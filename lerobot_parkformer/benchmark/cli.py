@@ -68,6 +68,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--batch-size", type=int, default=8, help="envs per policy inference batch")
     p.add_argument("--device", default=None, help="policy device (default: the checkpoint's)")
     p.add_argument("--videos", type=int, default=2, help="videos per row and scenario")
+    p.add_argument(
+        "--env-arg",
+        action="append",
+        metavar="KEY=JSON",
+        help="override a ParkingEnvConfig field for policy rows (e.g. episode_length=20 for a smoke test; "
+        "anything but the defaults leaves the protocol and is written into the table)",
+    )
     p.add_argument("--expert-kwargs", default="{}", help="JSON kwargs of ParkingExpert")
     p.add_argument(
         "--lerobot-eval-check",
@@ -104,6 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     policies = _kv(args.policy, "policy")
     budgets = _kv(args.budget, "budget")
     train_dirs = _kv(args.train_dir, "train-dir")
+    env_args = {k: json.loads(v) for k, v in _kv(args.env_arg, "env-arg").items()}
     rows: list[R.RowSpec] = []
     for name in args.rows:
         if name != "expert":
@@ -130,12 +138,6 @@ def main(argv: list[str] | None = None) -> int:
     table: dict = {"meta": {}, "scenarios": {}}
     if table_path.exists() and not args.fresh:
         table = json.loads(table_path.read_text())
-    command = shlex.join(
-        [
-            Path(sys.argv[0]).name if argv is None else "benchmark",
-            *(argv if argv is not None else sys.argv[1:]),
-        ]
-    )
     commands = table.get("meta", {}).get("commands", [])
     table["meta"] = {
         "command": "python -m lerobot_parkformer.benchmark "
@@ -145,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
             "python -m lerobot_parkformer.benchmark " + shlex.join(argv if argv is not None else sys.argv[1:])
         ],
         "git_commit": M.git_commit(),
+        "code_digest": M.code_digest(),
         "date": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "machine": M.machine_info(),
         "protocol_note": (
@@ -157,9 +160,9 @@ def main(argv: list[str] | None = None) -> int:
             )
             + (f"; LIMITED to the first {args.limit} runs" if args.limit else "")
             + "; seeds = base + 1000 slot + 10 pose + repetition (docs/benchmark.md)"
+            + (f"; ENV OVERRIDES for policy rows {env_args}" if env_args else "")
         ),
     }
-    del command
 
     for scenario in args.scenarios:
         runs = P.make_runs(scenario, quick=args.quick, parallel_which=args.parallel_slots)
@@ -195,7 +198,7 @@ def main(argv: list[str] | None = None) -> int:
                 )
                 batch = None
             else:
-                lp = R.load_policy(row.policy_path, scenario, device=args.device)
+                lp = R.load_policy(row.policy_path, scenario, device=args.device, **env_args)
                 recs = R.run_policy(
                     lp, runs, args.batch_size, video_runs=video_runs, progress=_progress(row.name, scenario)
                 )
@@ -210,6 +213,9 @@ def main(argv: list[str] | None = None) -> int:
                 "metrics": summary,
                 "videos": [video_runs[i] for i in vids],
                 "runs": [r.to_dict() for r in recs],
+                "provenance": {
+                    k: table["meta"][k] for k in ("command", "git_commit", "code_digest", "date", "machine")
+                },
             }
             if row.kind == "policy" and args.lerobot_eval_check > 0:
                 chk = R.run_lerobot_eval(
@@ -219,6 +225,10 @@ def main(argv: list[str] | None = None) -> int:
                     n_episodes=args.lerobot_eval_check,
                     batch_size=min(args.batch_size, args.lerobot_eval_check),
                     device=args.device or "cpu",
+                    extra_args=[
+                        f"--env.{k}={str(v).lower() if isinstance(v, bool) else v}"
+                        for k, v in env_args.items()
+                    ],
                 )
                 chk.pop("eval_info", None)
                 entry["lerobot_eval_check"] = chk

@@ -244,6 +244,27 @@ def git_commit(repo: str | Path | None = None) -> str:
     return head + ("+dirty" if dirty else "")
 
 
+def code_digest() -> dict:
+    """sha256 over the source files that decide a run (world, expert, policy, benchmark), tracked or not.
+
+    ``git rev-parse HEAD`` alone does not pin uncommitted work; this does.
+    """
+    import hashlib
+
+    import gym_parking
+    import lerobot_parkformer
+
+    roots = [Path(gym_parking.__file__).parent, Path(lerobot_parkformer.__file__).parent]
+    h = hashlib.sha256()
+    n = 0
+    for root in roots:
+        for f in sorted(root.rglob("*.py")):
+            h.update(str(f.relative_to(root.parent)).encode())
+            h.update(f.read_bytes())
+            n += 1
+    return {"sha256": h.hexdigest(), "files": n, "roots": [r.name for r in roots]}
+
+
 def machine_info() -> dict:
     info = {
         "platform": platform.platform(),
@@ -308,6 +329,11 @@ def markdown_table(table: dict) -> str:
     lines.append("")
     lines.append(f"- command: `{meta.get('command', '')}`")
     lines.append(f"- git commit: `{meta.get('git_commit', 'unknown')}`")
+    if meta.get("code_digest"):
+        cd = meta["code_digest"]
+        lines.append(
+            f"- code digest (sha256 of {cd['files']} source files of {', '.join(cd['roots'])}): `{cd['sha256'][:16]}`"
+        )
     lines.append(f"- date: {meta.get('date', '')}")
     m = meta.get("machine", {})
     lines.append(
@@ -341,7 +367,7 @@ def markdown_table(table: dict) -> str:
             lines.append(
                 f"| {row} | {_fmt_rate(s['SR'])} | {_fmt_mean(s['PE_m'])} | {_fmt_mean(s['OE_deg'])} | "
                 f"{_fmt_rate(s['CR'])} | {_fmt_rate(s['strict_SR'])} | {_fmt_rate(s['TR'])} | "
-                f"{_fmt_mean(s['APT_s'], 1)} | {_fmt_opt(lat['median'])}{bs} | "
+                f"{_fmt_mean(s['APT_s'], 1)} | {_fmt_opt(lat['median'], '.3g')}{bs} | "
                 f"{rs.get('checkpoint') or '-'} | {rs.get('training_budget') or '-'} |"
             )
         lines.append("")
@@ -362,7 +388,14 @@ def markdown_table(table: dict) -> str:
             s = sc["rows"][row]["metrics"]
             coll = ", ".join(f"{k} {v}" for k, v in s["collided_with"].items()) or "none"
             term = ", ".join(f"{k} {v}" for k, v in s["terminations"].items())
-            lines.append(f"- {row}: {term}; collisions with: {coll}")
+            pv = sc["rows"][row].get("provenance") or {}
+            when = ""
+            if pv:
+                when = (
+                    f" (evaluated {pv.get('date', '?')}, commit `{str(pv.get('git_commit', '?'))[:12]}`, "
+                    f"code `{(pv.get('code_digest') or {}).get('sha256', '?')[:12]}`)"
+                )
+            lines.append(f"- {row}: {term}; collisions with: {coll}{when}")
         lines.append("")
         lines.append(f"Seeds ({len(proto['seeds'])}): first {proto['seeds'][:6]} ... (all in table.json)")
         lines.append("")

@@ -517,6 +517,16 @@ def lerobot_eval_command(
     extra_args: Iterable[str] = (),
 ) -> list[str]:
     exe = Path(sys.executable).with_name("lerobot-eval")
+    extra_args = list(extra_args)
+    given = {a.split("=", 1)[0] for a in extra_args}
+    # lerobot-eval builds the env from its own defaults: pass what the checkpoint needs (image size, BEV).
+    env_cfg = env_config_for(policy_path, scenario)
+    env_args = []
+    for key in ("image_size", "bev", "bev_range", "bev_resolution", "depth", "max_pedestrians"):
+        flag = f"--env.{key}"
+        if flag not in given:
+            val = getattr(env_cfg, key)
+            env_args.append(f"{flag}={str(val).lower() if isinstance(val, bool) else val}")
     return [
         str(exe) if exe.exists() else "lerobot-eval",
         f"--policy.path={policy_path}",
@@ -527,6 +537,7 @@ def lerobot_eval_command(
         f"--policy.device={device}",
         f"--seed={seed}",
         f"--output_dir={output_dir}",
+        *env_args,
         *extra_args,
     ]
 

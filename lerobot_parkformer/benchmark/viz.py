@@ -188,11 +188,11 @@ def bev_panel(
     if attention is not None:
         att = np.asarray(attention, dtype=np.float64)[::-1, ::-1]
         att = (att - att.min()) / max(att.max() - att.min(), 1e-12)
-        heat = cv2.applyColorMap(
-            cv2.resize((att * 255).astype(np.uint8), (size, size), interpolation=cv2.INTER_NEAREST),
-            cv2.COLORMAP_JET,
-        )[..., ::-1]
-        img = cv2.addWeighted(img, 0.45, heat, 0.55, 0.0)
+        att_px = cv2.resize(att.astype(np.float32), (size, size), interpolation=cv2.INTER_NEAREST)
+        heat = cv2.applyColorMap((att_px * 255).astype(np.uint8), cv2.COLORMAP_JET)[..., ::-1]
+        # Opacity follows the weight: low attention leaves the BEV visible, the peak is 75 % heat.
+        alpha = (0.15 + 0.6 * att_px)[..., None]
+        img = (img * (1.0 - alpha) + heat * alpha).astype(np.uint8)
     scale = size / spec.shape[0]
     if ped_true_future is not None:
         for k in range(ped_true_future.shape[0]):
@@ -275,16 +275,16 @@ def bar_plot(
 ) -> str:
     """Grouped bar chart (values 0..100) as a PNG, drawn with OpenCV."""
     n_g, n_s = len(groups), max(1, len(series))
-    w, h = max(480, 70 + n_g * (16 * n_s + 14)), 360
-    left, right, top, bottom = 55, 15, 40, 70
+    w, h = max(480, 70 + n_g * (16 * n_s + 14)), 370
+    left, right, top, bottom = 55, 15, 50, 70
     img = _canvas(w, h)
-    _text(img, title, (left, 24), 0.55, thick=1)
+    _text(img, title, (left, 20), 0.55, thick=1)
     ph = h - top - bottom
     for v in range(0, 101, 20):
         y = top + ph - int(ph * v / 100)
         cv2.line(img, (left, y), (w - right, y), (225, 225, 225), 1)
         _text(img, f"{v}", (left - 32, y + 4), 0.4)
-    _text(img, ylabel, (4, top - 8), 0.4)
+    _text(img, ylabel, (4, top - 12), 0.4)
     gw = (w - left - right) / max(n_g, 1)
     bw = max(3, int((gw - 10) / n_s))
     for gi, g in enumerate(groups):
@@ -295,7 +295,7 @@ def bar_plot(
                 continue
             x = x0 + si * bw
             y = top + ph - int(ph * max(0.0, min(100.0, v)) / 100)
-            cv2.rectangle(img, (x, y), (x + bw - 1, top + ph), _PALETTE[si % len(_PALETTE)][::-1][::-1], -1)
+            cv2.rectangle(img, (x, y), (x + bw - 1, top + ph), _PALETTE[si % len(_PALETTE)], -1)
         _text(img, g, (x0, top + ph + 16), 0.38)
     for si, name in enumerate(series):
         x = left + 150 * si

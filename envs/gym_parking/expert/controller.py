@@ -31,9 +31,9 @@ from .geometry import SampledPath, box_sdf
 class TrackerConfig:
     """Gains and limits of the tracker (SI units)."""
 
-    speed_forward: float = 2.0
-    speed_reverse: float = 1.5
-    decel: float = 1.0
+    speed_forward: float = 2.8
+    speed_reverse: float = 1.9
+    decel: float = 1.8
     """Planned deceleration towards stops, m/s^2 (the car can do 5)."""
     creep_speed: float = 0.3
     """Slowest speed of the profile before a stop, m/s."""
@@ -46,10 +46,12 @@ class TrackerConfig:
     damping: float = 1.0
     steer_lookahead_time: float = 0.2
     """Curvature feed-forward is read this far ahead (times the speed), s: the wheel lags the command."""
-    transition_distance: float = 0.25
+    transition_distance: float = 0.4
     """Where the path's curvature jumps, slow down so the wheel turns within about this distance, m."""
     align_tolerance: float = math.radians(1.5)
     """At a segment start, turn the wheel to within this of its target before moving, rad."""
+    max_align_time: float = 0.5
+    """... but inside the success box wait at most this long (a 1 s standstill there ends the episode), s."""
     deviation_limit: float = 0.35
     """Lateral error that aborts the segment for a re-plan, m."""
     heading_deviation_limit: float = math.radians(12.0)
@@ -129,6 +131,11 @@ class PathTracker:
             vmax = self.cfg.speed_forward if d > 0 else self.cfg.speed_reverse
             self.profiles.append(speed_profile(path.s[a : b + 1], path.curvature[a : b + 1], vmax, params, self.cfg))
         self.finished = False
+        self.standstill_time = 0.0
+        # Reference speed along the whole path (for the pedestrian forecast).
+        self.v_ref = np.zeros(len(path.s))
+        for (a, b), prof in zip(self.segments, self.profiles, strict=True):
+            self.v_ref[a : b + 1] = np.maximum(self.v_ref[a : b + 1], prof)
 
     # ------------------------------------------------------------------ queries
     @property
@@ -146,6 +153,27 @@ class PathTracker:
         end = int(np.searchsorted(s, s[self.idx] + distance, side="right"))
         return np.arange(self.idx, max(self.idx + 1, min(end, len(s))))
 
+    def forecast(
+        self, speed: float, distance: float, stride: int = 5, accel: float = 1.5, dwell: float = 0.8
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Sample indices over the next ``distance`` metres (every ``stride``-th) and the times the car reaches
+        them if it drives on now: the speed profile, reached with ``accel`` from the current ``speed``, plus a
+        ``dwell`` standstill at each cusp (gear change and steering)."""
+        idx = self.lookahead_indices(distance)[::stride]
+        s, d = self.path.s[idx], self.path.direction[idx]
+        times = np.zeros(len(idx))
+        t, v = 0.0, abs(speed)
+        for j in range(1, len(idx)):
+            if d[j] != d[j - 1]:
+                t += dwell
+                v = 0.0
+            ds = float(s[j] - s[j - 1])
+            v_next = min(max(float(self.v_ref[idx[j]]), 0.3), math.sqrt(v * v + 2.0 * accel * ds))
+            t += ds / max(0.5 * (v + v_next), 0.2)
+            v = v_next
+            times[j] = t
+        return idx, times
+
     def _nearest(self, x: float, y: float) -> int:
         """Index of the nearest sample of the current segment, searched near the last one (paths cross
         themselves at cusps, so a global search could jump segments)."""
@@ -157,8 +185,14 @@ class PathTracker:
         return lo + k
 
     # ------------------------------------------------------------------ control
-    def step(self, rear: tuple[float, float, float], speed: float, steer: float, gear: int) -> TrackerOutput:
-        """Controls for the current rear-axle pose, signed speed, road-wheel angle (rad) and gear (0/1)."""
+    def step(
+        self, rear: tuple[float, float, float], speed: float, steer: float, gear: int, hurry: bool = False
+    ) -> TrackerOutput:
+        """Controls for the current rear-axle pose, signed speed, road-wheel angle (rad) and gear (0/1).
+
+        ``hurry``: the car is already inside the env's success box, where standing still for the env's hold time
+        ends the episode; then a segment start waits at most ``max_align_time`` for the wheel.
+        """
         p, cfg, path = self.params, self.cfg, self.path
         if self.finished:
             return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, True, False)
@@ -166,43 +200,40 @@ class PathTracker:
         d = int(path.direction[a])
         want_reverse = d < 0
         x, y, yaw = rear
-        self.idx = max(self.idx, a)
         self.idx = self._nearest(x, y)
         i = self.idx
         # Errors of the rear axle against the path point (path heading = car heading along the path).
         px, py, pyaw = path.x[i], path.y[i], path.yaw[i]
         e = -(x - px) * math.sin(pyaw) + (y - py) * math.cos(pyaw)
         e_th = float(wrap_angle(yaw - pyaw))
+        standing = abs(speed) < p.standstill_speed
         if abs(e) > cfg.deviation_limit or abs(e_th) > cfg.heading_deviation_limit:
             return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, False, True)
 
-        # Steering: feed-forward curvature a little ahead, plus feedback.
+        # Steering: feed-forward curvature a little ahead (the wheel lags), plus feedback on the errors.
         s = path.s
         look = s[i] + max(abs(speed), 0.05) * cfg.steer_lookahead_time
         j = min(b - 1, max(i, int(np.searchsorted(s, look, side="left")))) if b > a else a
-        k_ff = float(path.curvature[j])
         L = cfg.convergence_length
-        k_cmd = k_ff - e / L**2 - 2.0 * cfg.damping / L * d * e_th
+        k_cmd = float(path.curvature[j]) - e / L**2 - 2.0 * cfg.damping / L * d * e_th
         k_max = math.tan(p.max_steer) / p.wheelbase
         k_cmd = float(np.clip(k_cmd, -k_max, k_max))
         steer_cmd = math.atan(p.wheelbase * k_cmd) / p.max_steer
 
-        rem = float(s[b] - s[i])
-        # Projected remaining distance: the nearest sample is up to half a step behind the car.
-        along = (x - px) * math.cos(pyaw) + (y - py) * math.sin(pyaw)
-        rem -= d * along
-        standing = abs(speed) < p.standstill_speed
+        # Remaining distance, projected: the nearest sample may lie up to half a step behind the car.
+        rem = float(s[b] - s[i]) - d * ((x - px) * math.cos(pyaw) + (y - py) * math.sin(pyaw))
+        self.standstill_time = self.standstill_time + 0.1 if standing else 0.0
         if not self.moving:
-            # Segment start: engage the gear and pre-steer at a standstill.
-            k0 = float(path.curvature[a])
-            target = math.atan(p.wheelbase * k0)
-            if standing and (gear == 1) == want_reverse and abs(steer - target) < cfg.align_tolerance:
+            # Segment start: engage the gear and pre-steer at a standstill, so the car starts on its arc.
+            target = math.atan(p.wheelbase * float(path.curvature[a]))
+            aligned = abs(steer - target) < cfg.align_tolerance or (hurry and self.standstill_time >= cfg.max_align_time)
+            if standing and (gear == 1) == want_reverse and aligned:
                 self.moving = True
             else:
                 return TrackerOutput(-1.0, target / p.max_steer, want_reverse, False, False)
 
-        if rem <= cfg.stop_tolerance or (i >= b and rem <= 0.1):
-            # End of the gear segment: brake to a stop, then move on.
+        if rem <= cfg.stop_tolerance:
+            # End of the gear segment: brake to a stop, then move on to the next one.
             if standing:
                 if self.seg + 1 < len(self.segments):
                     self.seg += 1
@@ -214,16 +245,16 @@ class PathTracker:
                 return TrackerOutput(-1.0, steer / p.max_steer, want_reverse, True, False)
             return TrackerOutput(-1.0, steer_cmd, want_reverse, False, False)
 
-        prof = self.profiles[self.seg]
-        v_ref = float(prof[i - a])
-        # Never command more than lets the car stop at the end with the hard brake (one control period of lag).
-        v_ref = min(v_ref, math.sqrt(max(0.0, 2.0 * 0.6 * p.max_brake * max(rem - 0.02, 0.0))))
-        v_ref = max(v_ref, min(cfg.creep_speed, 0.15)) if rem > cfg.stop_tolerance else 0.0
-        v_now = speed * d  # speed along the wanted direction
+        v_now = speed * d  # speed in the wanted direction
+        v_ref = float(self.profiles[self.seg][i - a])
+        v_ref = max(v_ref, cfg.creep_speed)  # creep to the stop; the stop itself is the braking law below
         accel = cfg.speed_gain * (v_ref - v_now)
-        # Stop exactly: brake hard once the car would otherwise overshoot within the next control period.
-        if v_now > 0 and rem < v_now * 0.1 + v_now**2 / (2 * p.max_brake):
-            accel = -p.max_brake
+        if v_now > 0.0:
+            # The deceleration that stops the car exactly at the segment end; take over once the profile's
+            # gentler braking would no longer make it.
+            need = v_now * v_now / (2.0 * max(rem - 0.5 * cfg.stop_tolerance, 1e-3))
+            if need > 0.8 * cfg.decel:
+                accel = min(accel, -need)
         return TrackerOutput(pedal_for(accel, p), steer_cmd, want_reverse, False, False)
 
 
@@ -232,12 +263,16 @@ class PathTracker:
 class YieldConfig:
     """Pedestrian yielding: when to stop for a pedestrian and when to go again."""
 
-    horizon: float = 3.0
+    horizon: float = 4.0
     """Prediction horizon, s."""
     dt: float = 0.25
     """Prediction step, s."""
-    lookahead: float = 3.5
-    """Length of the swept path ahead that must stay clear, m (across cusps)."""
+    lookahead: float = 6.0
+    """Length of the path ahead that is checked, m (across cusps)."""
+    early: float = 0.5
+    """The car may reach a pose this much before its forecast, s."""
+    late: float = 1.5
+    """... or still be there this much after it, s."""
     margin: float = 0.55
     """Clearance kept between a predicted pedestrian disc and the car's outline, m."""
     moving_speed: float = 0.2
@@ -295,32 +330,43 @@ class PedestrianGuard:
     def reset(self) -> None:
         self.clear_count = self.cfg.clear_steps
 
-    def hazard(self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray) -> bool:
-        """Whether a pedestrian may come within the margin of the car at any of the rear-axle poses ``swept``
-        (the current pose first, then the path ahead) within the horizon."""
+    def hazard(
+        self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray, times: np.ndarray
+    ) -> bool:
+        """Whether a pedestrian may come within the margin of the car at one of the rear-axle poses ``swept``
+        (the current pose first, then the path ahead) around the time ``times`` the car is there.
+
+        A pose counts from ``early`` before its forecast time (the car may be faster) to ``late`` after it (the
+        car may be slower, e.g. still accelerating), so a pedestrian who crosses the path well before or well
+        after the car does not stop it; one who would meet it does.
+        """
         peds = pedestrians_world(obs_peds, ego_centre)
         if not peds:
             return False
-        pts = []
-        thresholds = []
-        base = PEDESTRIAN_RADIUS + self.cfg.margin
+        cfg = self.cfg
+        pts, ts, thr = [], [], []
+        base = PEDESTRIAN_RADIUS + cfg.margin
         for pos, cands in peds:
             for v in cands:
                 if v is None:
-                    # Unknown heading: a disc that grows for one control step covers every direction.
+                    # Unknown heading: for now, a disc grown by a second of walking covers every direction.
                     pts.append(pos[None, :])
-                    thresholds.append(np.array([base + 1.6 * 0.3]))
+                    ts.append(np.zeros(1))
+                    thr.append(np.array([base + 1.6]))
                     continue
                 pts.append(pos[None, :] + self.times[:, None] * v[None, :])
-                thresholds.append(np.full(len(self.times), base))
-        pts_a = np.concatenate(pts)
-        thr = np.concatenate(thresholds)
+                ts.append(self.times)
+                thr.append(np.full(len(self.times), base))
+        pts_a, ts_a, thr_a = np.concatenate(pts), np.concatenate(ts), np.concatenate(thr)
         d = box_sdf(pts_a, swept, self.rear, self.front, self.half_width)
-        return bool((d < thr[None, :]).any())
+        when = (times[:, None] <= ts_a[None, :] + cfg.early) & (times[:, None] >= ts_a[None, :] - cfg.late)
+        return bool(((d < thr_a[None, :]) & when).any())
 
-    def must_hold(self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray) -> bool:
+    def must_hold(
+        self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray, times: np.ndarray
+    ) -> bool:
         """``hazard`` with hysteresis: once holding, stay until ``clear_steps`` clear steps in a row."""
-        if self.hazard(obs_peds, ego_centre, swept):
+        if self.hazard(obs_peds, ego_centre, swept, times):
             self.clear_count = 0
             return True
         self.clear_count += 1

@@ -19,12 +19,12 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
 
-from ..env import ParkingEnv
+from ..env import ParkingEnv, slot_errors
 from ..vehicle import VehicleParams, wrap_angle
 from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig
 from .geometry import ClearanceMap, centre_to_rear
@@ -37,16 +37,42 @@ class Snapper(Protocol):
     def snap(self, action: np.ndarray) -> np.ndarray: ...
 
 
-PERPENDICULAR_PLANNER = PlannerConfig(turn_radius=4.7, margin=0.2)
-PARALLEL_PLANNER = PlannerConfig(turn_radius=4.6, margin=0.15, soft_clearance=0.4)
+def _attempts(coarse: PlannerConfig, first: str, second: str) -> tuple[PlannerConfig, ...]:
+    """Planner attempts, tried in order until one finds a path.
+
+    A coarse search (1 m arcs, half-metre cells) is fast; a fine one (half-metre arcs, quarter-metre cells) finds
+    the forward/back wiggles a parallel slot next to a planter needs, which coarse cells merge away; the last
+    attempt allows the car closer to obstacles (tight spots after a drift). Growing the tree from the start or
+    from the goal suits different cases (measured: from the start for perpendicular slots, from the goal for
+    parallel ones), so both are tried.
+    """
+    fine = replace(coarse, step_length=0.5, xy_resolution=0.25, max_expansions=1500)
+    relaxed = replace(fine, margin=max(0.08, coarse.margin - 0.07), max_expansions=2500, search="both")
+    return (
+        replace(coarse, search=first),
+        replace(coarse, search=second),
+        replace(fine, search=first),
+        replace(fine, search=second),
+        relaxed,
+    )
+
+
+# Budgets are in expansions (deterministic: the same episode plans the same path on a busy machine); the time
+# limit is only a safety net.
+_COARSE = {"time_limit": 3.0, "max_expansions": 300}
+PERPENDICULAR_PLANNER = _attempts(PlannerConfig(turn_radius=4.7, margin=0.2, **_COARSE), "forward", "reverse")
+PARALLEL_PLANNER = _attempts(
+    PlannerConfig(turn_radius=4.6, margin=0.15, soft_clearance=0.4, **_COARSE), "reverse", "forward"
+)
 
 
 @dataclass(frozen=True)
 class ExpertConfig:
     """Everything tunable about the expert."""
 
-    perpendicular: PlannerConfig = PERPENDICULAR_PLANNER
-    parallel: PlannerConfig = PARALLEL_PLANNER
+    perpendicular: tuple[PlannerConfig, ...] = PERPENDICULAR_PLANNER
+    """Planner attempts for perpendicular slots, tried in order until one finds a path."""
+    parallel: tuple[PlannerConfig, ...] = PARALLEL_PLANNER
     perpendicular_runways: tuple[float, ...] = (-3.0, -2.2, -1.5)
     """Final straight reversed into a perpendicular slot (reverse-in parking), m."""
     parallel_runways: tuple[float, ...] = (1.5, 0.8, 0.0)
@@ -98,9 +124,9 @@ class ParkingExpert:
         self.scenario = scene.scenario
         cfg = self.config
         if self.scenario == "perpendicular":
-            goal_yaw, self.planner_config, runways = t.yaw, cfg.perpendicular, cfg.perpendicular_runways
+            goal_yaw, self.planner_configs, runways = t.yaw, cfg.perpendicular, cfg.perpendicular_runways
         else:
-            goal_yaw, self.planner_config, runways = t.yaw, cfg.parallel, cfg.parallel_runways
+            goal_yaw, self.planner_configs, runways = t.yaw, cfg.parallel, cfg.parallel_runways
         self.goal_centre = (t.x, t.y, goal_yaw)
         self.goal = GoalSpec(centre_to_rear(t.x, t.y, goal_yaw, self.params.rear_axle_offset), runways)
         e = u.ego
@@ -108,7 +134,6 @@ class ParkingExpert:
         region = (min(e.x, t.x) - m, min(e.y, t.y) - m, max(e.x, t.x) + m, max(e.y, t.y) + m)
         t0 = time.perf_counter()
         self.cmap = ClearanceMap(scene, region=region)
-        self.planner = Planner(self.cmap, self.params, self.planner_config)
         self.guard = PedestrianGuard(self.params, cfg.yielding)
         self.plan_time = 0.0
         self.act_time = 0.0
@@ -124,22 +149,10 @@ class ParkingExpert:
 
     def _plan_from(self, rear: tuple[float, float, float]) -> bool:
         t0 = time.perf_counter()
-        res = self.planner.plan(rear, self.goal)
-        if res.path is None:
-            # Tight spot (usually after drifting): allow the car closer to obstacles and search longer.
-            relaxed = Planner(
-                self.cmap,
-                self.params,
-                PlannerConfig(
-                    **{
-                        **self.planner_config.__dict__,
-                        "margin": max(0.08, self.planner_config.margin - 0.07),
-                        "time_limit": 2.0 * self.planner_config.time_limit,
-                        "max_expansions": 3 * self.planner_config.max_expansions,
-                    }
-                ),
-            )
-            res = relaxed.plan(rear, self.goal)
+        for pc in self.planner_configs:
+            res = Planner(self.cmap, self.params, pc).plan(rear, self.goal)
+            if res.path is not None:
+                break
         self.plan_time += time.perf_counter() - t0
         self.last_plan = res
         if res.path is None:
@@ -169,36 +182,42 @@ class ParkingExpert:
         tr = self.tracker
         if tr is None:
             return np.array([-1.0, steer / p.max_steer, float(gear)], dtype=np.float32)
-        out = tr.step(rear, speed, steer, gear)
+        hurry = self._inside_success_box(centre)
+        out = tr.step(rear, speed, steer, gear, hurry)
         if out.replan and abs(speed) < p.standstill_speed and self.replans < self.config.max_replans:
             self.replans += 1
             if self._plan_from(rear):
-                out = self.tracker.step(rear, speed, steer, gear)
+                out = self.tracker.step(rear, speed, steer, gear, hurry)
         if out.done and self.tracker is tr and self.replans < self.config.max_replans and self._needs_correction(centre):
             self.replans += 1
             if self._plan_from(rear):
-                out = self.tracker.step(rear, speed, steer, gear)
+                out = self.tracker.step(rear, speed, steer, gear, hurry)
         pedal = out.pedal
-        if pedal > -1.0 or abs(speed) >= p.standstill_speed:
-            swept = self._swept(rear)
-            if self.guard.must_hold(obs["pedestrians"], centre, swept):
+        if not self.tracker.finished:
+            swept, times = self._swept(rear, speed)
+            if self.guard.must_hold(obs["pedestrians"], centre, swept, times):
+                if pedal > -1.0 or abs(speed) >= p.standstill_speed:
+                    self.holds += 1
                 pedal = -1.0
-                self.holds += 1
         return np.array([pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0], dtype=np.float32)
 
-    def _swept(self, rear: tuple[float, float, float]) -> np.ndarray:
-        """Rear-axle poses the car occupies now and along the next ``lookahead`` metres of its path."""
+    def _swept(self, rear: tuple[float, float, float], speed: float) -> tuple[np.ndarray, np.ndarray]:
+        """Rear-axle poses the car occupies now and along its path ahead, with the forecast times it gets there."""
         tr = self.tracker
-        idx = tr.lookahead_indices(self.config.yielding.lookahead)[::5]
+        idx, times = tr.forecast(speed, self.config.yielding.lookahead)
         poses = np.stack([tr.path.x[idx], tr.path.y[idx], tr.path.yaw[idx]], axis=1)
-        return np.concatenate([np.array([rear]), poses], axis=0)
+        return np.concatenate([np.array([rear]), poses], axis=0), np.concatenate([[0.0], times])
 
     def _needs_correction(self, centre: tuple[float, float, float]) -> bool:
-        from ..env import slot_errors
-
         t = self.env.scene.target
         _, _, pe, oe = slot_errors(*centre, t.x, t.y, t.yaw, self.env.either_heading)
         return pe > self.config.correct_position or oe > self.config.correct_heading_deg
+
+    def _inside_success_box(self, centre: tuple[float, float, float]) -> bool:
+        """Whether the env would count a standstill here towards success (its tolerances, slightly shrunk)."""
+        t, tol = self.env.scene.target, self.env.tolerance
+        lon, lat, _, oe = slot_errors(*centre, t.x, t.y, t.yaw, self.env.either_heading)
+        return abs(lon) <= tol.longitudinal + 0.1 and abs(lat) <= tol.lateral + 0.1 and oe <= tol.yaw_deg + 1.0
 
 
 @dataclass

@@ -216,16 +216,20 @@ class ClearanceMap:
             cv2.fillConvexPoly(free, np.round(pix * 16).astype(np.int32), 0, lineType=cv2.LINE_8, shift=4)
         dist = cv2.distanceTransform(free, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
         self.dist = np.maximum(dist * resolution - 1.5 * resolution, 0.0).astype(np.float32)
+        self._flat = self.dist.ravel()
 
     def _cell(self, x: float, y: float) -> tuple[int, int]:
         return int((x - self.origin[0]) / self.resolution), int((y - self.origin[1]) / self.resolution)
 
     def clearance(self, pts: np.ndarray) -> np.ndarray:
         """Clearance (m) at world points ``pts`` (..., 2). The grid's border lies outside the map (clearance 0),
-        so clipping indices onto it is exact for points beyond the grid."""
-        c = np.clip(((pts[..., 0] - self.origin[0]) * (1.0 / self.resolution)).astype(np.int32), 0, self.cols - 1)
-        r = np.clip(((pts[..., 1] - self.origin[1]) * (1.0 / self.resolution)).astype(np.int32), 0, self.rows - 1)
-        return self.dist[r, c]
+        so clamping indices onto it is exact for points beyond the grid."""
+        inv = 1.0 / self.resolution
+        c = ((pts[..., 0] - self.origin[0]) * inv).astype(np.int64)
+        r = ((pts[..., 1] - self.origin[1]) * inv).astype(np.int64)
+        np.minimum(np.maximum(c, 0, out=c), self.cols - 1, out=c)
+        np.minimum(np.maximum(r, 0, out=r), self.rows - 1, out=r)
+        return self._flat[r * self.cols + c]
 
     def pose_clearance(self, poses: np.ndarray, template: np.ndarray) -> np.ndarray:
         """Smallest clearance of the car outline at each rear-axle pose (N, 3) -> (N,)."""
@@ -263,16 +267,29 @@ class CarChecker:
 
     def free(self, poses: np.ndarray, approx: np.ndarray | None = None) -> bool:
         """Whether the outline keeps more than ``margin`` from every obstacle at all poses (N, 3)."""
+        return bool(self.free_groups(poses[None], None if approx is None else approx[None])[0])
+
+    def free_groups(self, poses: np.ndarray, approx: np.ndarray | None = None) -> np.ndarray:
+        """``free`` for each of G groups of poses (G, N, 3) at once -> (G,) bool."""
+        g, n = poses.shape[:2]
+        flat = poses.reshape(-1, 3)
         if approx is None:
-            approx = self.approx_clearance(poses)
-        open_ = approx > self.margin
-        if open_.all():
-            return True
-        rest = poses[~open_]
+            approx = self.approx_clearance(flat).reshape(g, n)
+        undecided = ~(approx > self.margin)
+        ok = np.ones(g, dtype=bool)
+        if not undecided.any():
+            return ok
+        sel = undecided.reshape(-1)
+        rest = flat[sel]
+        owner = np.repeat(np.arange(g), n)[sel]
         inner = self.cmap.clearance(transform_points(rest, self.inner)).min(axis=1)
-        if (inner <= self.half_width + self.margin).any():
-            return False
-        return bool((self.cmap.pose_clearance(rest, self.template) > self.margin).all())
+        blocked = inner <= self.half_width + self.margin
+        ok[owner[blocked]] = False
+        keep = ~blocked & ok[owner]
+        if keep.any():
+            exact = self.cmap.pose_clearance(rest[keep], self.template) > self.margin
+            ok[owner[keep][~exact]] = False
+        return ok
 
 
 def box_sdf(points: np.ndarray, poses: np.ndarray, x_min: float, x_max: float, half_width: float) -> np.ndarray:

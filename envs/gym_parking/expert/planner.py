@@ -247,7 +247,7 @@ class Planner:
         order = {"reverse": (True,), "forward": (False,), "both": (True, False)}[self.config.search]
         total_exp = total_shots = 0
         for from_goal in order:
-            res = self._search(start, options, from_goal, t0)
+            res = self._search(start, options, from_goal, time.perf_counter())
             total_exp += res.expansions
             total_shots += res.shots
             if res.path is not None:
@@ -349,8 +349,9 @@ class Planner:
         yc = np.where(straight[:, None], y + u * math.sin(yaw), y - (np.cos(yaw_c) - math.cos(yaw)) / safe_k)
         poses = np.stack([xc, yc, yaw_c], axis=-1)
         clear = self.checker.approx_clearance(poses.reshape(-1, 3)).reshape(len(ks), n)
+        free = self.checker.free_groups(poses, clear)
         for j in range(len(ks)):
-            if not self.checker.free(poses[j], clear[j]):
+            if not free[j]:
                 continue
             prim = Primitive(float(ks[j]), int(ds[j]), c.step_length)
             g2 = g + self.path_cost([prim], d_prev, k_prev, flip) + self.clearance_cost(clear[j], c.step_length / n)

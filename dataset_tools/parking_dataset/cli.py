@@ -1,0 +1,319 @@
+"""``parking-dataset``: record, validate, publish and describe the parking expert dataset.
+
+parking-dataset record                      # the paper-size dataset into $HF_LEROBOT_HOME/<repo_id>
+parking-dataset record --episodes 8 --root /tmp/parking
+parking-dataset validate [--repo-id ID | --root DIR]
+parking-dataset push [--repo-id ID | --root DIR] [--private]
+parking-dataset info [--repo-id ID | --root DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from .settings import DEFAULT_REPO_ID, PAPER_EPISODES, SCENARIOS, QualityFilter, RecordSettings
+
+EXIT_INVALID = 1
+EXIT_USAGE = 2
+EXIT_PUBLISH = 3
+EXIT_INTERRUPTED = 4
+
+
+def _add_location(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--repo-id", default=DEFAULT_REPO_ID, help=f"dataset id (default {DEFAULT_REPO_ID})")
+    p.add_argument(
+        "--root",
+        type=Path,
+        default=None,
+        help="dataset folder (default: LeRobot's cache, $HF_LEROBOT_HOME/<repo-id>, where lerobot-train finds it)",
+    )
+
+
+def _image_size(text: str) -> tuple[int, int]:
+    parts = text.lower().replace("x", ",").split(",")
+    if len(parts) == 1:
+        return int(parts[0]), int(parts[0])
+    if len(parts) == 2:
+        return int(parts[0]), int(parts[1])
+    raise argparse.ArgumentTypeError(f"image size must be N or HxW, got {text!r}")
+
+
+def _scenarios(text: str) -> tuple[str, ...]:
+    names = tuple(s.strip() for s in text.split(",") if s.strip())
+    for s in names:
+        if s not in SCENARIOS:
+            raise argparse.ArgumentTypeError(f"unknown scenario {s!r}; choose from {', '.join(SCENARIOS)}")
+    return names
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="parking-dataset", description=__doc__.split("\n\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    rec = sub.add_parser("record", help="record expert episodes into a LeRobotDataset v3.0")
+    _add_location(rec)
+    rec.add_argument(
+        "--episodes",
+        type=int,
+        default=PAPER_EPISODES,
+        help=f"total episodes, split across scenarios (default {PAPER_EPISODES}, the paper's)",
+    )
+    rec.add_argument(
+        "--scenarios",
+        type=_scenarios,
+        default=SCENARIOS,
+        help="comma-separated (default: perpendicular,parallel)",
+    )
+    rec.add_argument(
+        "--workers", type=int, default=2, help="worker processes (default 2; 0 = record in this process)"
+    )
+    rec.add_argument(
+        "--seed", type=int, default=0, help="base seed: episode i gets seed SEED + i (default 0)"
+    )
+    rec.add_argument(
+        "--max-pedestrians",
+        type=int,
+        default=RecordSettings.max_pedestrians,
+        help="pedestrians per episode at most (default 4)",
+    )
+    rec.add_argument(
+        "--image-size",
+        type=_image_size,
+        default=RecordSettings.image_size,
+        help="camera size N or HxW (default 128)",
+    )
+    rec.add_argument(
+        "--depth",
+        action="store_true",
+        help="also record observation.depth (per-camera depth at 1/8 resolution)",
+    )
+    rec.add_argument(
+        "--bev", action="store_true", help="also record observation.bev (ground-truth BEV masks, 64 x 64)"
+    )
+    rec.add_argument(
+        "--slot-split",
+        choices=("train", "eval", "all"),
+        default="train",
+        help="target slots (default train: even slots)",
+    )
+    rec.add_argument(
+        "--max-steps",
+        type=int,
+        default=None,
+        help="cut episodes after this many steps (default: the env's 30 s timeout)",
+    )
+    rec.add_argument(
+        "--max-attempts",
+        type=int,
+        default=RecordSettings.max_attempts,
+        help="seeds tried per episode before giving up",
+    )
+    rec.add_argument(
+        "--max-position-error",
+        type=float,
+        default=QualityFilter.max_position_error,
+        help="quality filter, m (default 0.5)",
+    )
+    rec.add_argument(
+        "--max-orientation-error",
+        type=float,
+        default=QualityFilter.max_orientation_error_deg,
+        help="quality filter, deg (default 0.5)",
+    )
+    rec.add_argument(
+        "--no-require-success",
+        action="store_true",
+        help="keep episodes that did not end in success (debugging only; the error limits still apply)",
+    )
+    rec.add_argument(
+        "--segment-episodes",
+        type=int,
+        default=None,
+        help="episodes per resumable segment (default: about 4 per worker, <= 40)",
+    )
+    rec.add_argument("--driver", default="expert", help=argparse.SUPPRESS)  # 'module:callable', for tests
+    rec.add_argument(
+        "--overwrite", action="store_true", help="replace an existing dataset and discard interrupted shards"
+    )
+    rec.add_argument("--keep-shards", action="store_true", help="keep the per-segment datasets after merging")
+    rec.add_argument("--push-to-hub", action="store_true", help="publish the dataset after recording")
+    rec.add_argument("--private", action="store_true", help="with --push-to-hub: create a private repository")
+    rec.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    val = sub.add_parser("validate", help="check a dataset; exits non-zero and names every problem")
+    _add_location(val)
+    val.add_argument("--no-videos", action="store_true", help="skip the video checks")
+    val.add_argument("--full-decode", action="store_true", help="decode every video frame (slower)")
+    val.add_argument("--json", action="store_true", help="print the report as JSON")
+
+    push = sub.add_parser("push", help="publish an existing local dataset with LeRobot's push_to_hub")
+    _add_location(push)
+    push.add_argument("--private", action="store_true")
+    push.add_argument("--branch", default=None)
+    push.add_argument("--no-validate", action="store_true", help="publish without validating first")
+
+    info = sub.add_parser(
+        "info", help="print what a dataset holds (episodes, frames, seeds, the expert's figures)"
+    )
+    _add_location(info)
+    return parser
+
+
+def _root(args: argparse.Namespace) -> Path:
+    from .record import resolve_root
+
+    return resolve_root(args.repo_id, args.root)
+
+
+def _cmd_record(args: argparse.Namespace) -> int:
+    from .drivers import ExpertUnavailableError, make_driver
+    from .publish import PublishError, check_can_publish, push_dataset
+    from .record import RecordingInterrupted, RecordOptions, record_dataset
+    from .validate import validate_dataset
+    from .worker import QualityFilterError
+
+    settings = RecordSettings(
+        episodes=args.episodes,
+        scenarios=args.scenarios,
+        seed=args.seed,
+        image_size=args.image_size,
+        max_pedestrians=args.max_pedestrians,
+        slot_split=args.slot_split,
+        depth=args.depth,
+        bev=args.bev,
+        max_steps=args.max_steps,
+        max_attempts=args.max_attempts,
+        quality=QualityFilter(
+            args.max_position_error, args.max_orientation_error, not args.no_require_success
+        ),
+        driver=args.driver,
+    )
+    if args.push_to_hub:
+        try:
+            check_can_publish()  # say so now rather than after the recording
+        except PublishError as err:
+            print(f"error: --push-to-hub cannot work: {err}", file=sys.stderr)
+            return EXIT_PUBLISH
+    try:
+        make_driver(settings.driver)  # fail before starting workers when the expert is missing
+    except ExpertUnavailableError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    options = RecordOptions(
+        repo_id=args.repo_id,
+        root=args.root,
+        workers=args.workers,
+        segment_episodes=args.segment_episodes,
+        overwrite=args.overwrite,
+        keep_shards=args.keep_shards,
+        progress=not args.no_progress,
+    )
+    try:
+        result = record_dataset(settings, options)
+    except FileExistsError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except QualityFilterError as err:
+        print(f"error: {err}. The segments recorded so far are kept; rerun to resume.", file=sys.stderr)
+        return EXIT_INVALID
+    except (RecordingInterrupted, KeyboardInterrupt) as err:
+        print(
+            f"\nrecording interrupted: {err or 'Ctrl-C'}. Rerun the same command to resume.", file=sys.stderr
+        )
+        return EXIT_INTERRUPTED
+    print(
+        f"Recorded {result.episodes} episodes, {result.frames} frames into {result.root} in {result.wall_s:.1f} s "
+        f"({result.frames_per_s:.1f} frames/s end to end; recording {result.record_s:.1f} s, merge {result.merge_s:.1f} s; "
+        f"{result.rejected} seeds rejected; {result.resumed_segments} segments resumed)"
+    )
+    report = validate_dataset(result.root)
+    print(report.format())
+    if not report.ok:
+        return EXIT_INVALID
+    if args.push_to_hub:
+        try:
+            url = push_dataset(args.repo_id, result.root, private=args.private, validate=False)
+        except PublishError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return EXIT_PUBLISH
+        print(f"Published {url}")
+    return 0
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from .validate import validate_dataset
+
+    report = validate_dataset(_root(args), check_videos=not args.no_videos, full_decode=args.full_decode)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "root": str(report.root),
+                    "ok": report.ok,
+                    "errors": report.errors,
+                    "warnings": report.warnings,
+                    "summary": report.summary,
+                },
+                indent=2,
+                default=str,
+            )
+        )
+    else:
+        print(report.format())
+    return 0 if report.ok else EXIT_INVALID
+
+
+def _cmd_push(args: argparse.Namespace) -> int:
+    from .publish import PublishError, push_dataset
+
+    try:
+        url = push_dataset(
+            args.repo_id, _root(args), private=args.private, branch=args.branch, validate=not args.no_validate
+        )
+    except PublishError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_PUBLISH
+    print(f"Published {url}")
+    return 0
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from .metadata import DATASET_RELPATH
+
+    root = _root(args)
+    info_path, ours = root / "meta" / "info.json", root / DATASET_RELPATH
+    if not info_path.is_file():
+        print(f"error: no dataset at {root}", file=sys.stderr)
+        return EXIT_INVALID
+    info = json.loads(info_path.read_text())
+    print(f"{root}: {info['total_episodes']} episodes, {info['total_frames']} frames at {info['fps']} Hz")
+    print("features:", ", ".join(f"{k} {tuple(v['shape'])}" for k, v in info["features"].items()))
+    if ours.is_file():
+        data = json.loads(ours.read_text())
+        print(
+            f"generator {data['generator_version']}, seeds: {data['seeds']['rule']} (base {data['seeds']['base_seed']})"
+        )
+        print("expert:", json.dumps(data["expert"], indent=1))
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``parking-dataset`` console script."""
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    from .worker import quiet_libraries
+
+    os.environ.setdefault("SVT_LOG", "1")
+    quiet_libraries()
+    commands = {"record": _cmd_record, "validate": _cmd_validate, "push": _cmd_push, "info": _cmd_info}
+    return commands[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,117 @@
+"""Unit tests of the recorder's pieces that need no LeRobot writing: seeds, segments, filter, targets, metadata."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from gym_parking.features import DEPTH_MAX_M, PED_FUTURE
+from parking_dataset.episode import downsample_depth, pedestrian_future
+from parking_dataset.metadata import rig_metadata
+from parking_dataset.settings import (
+    PAPER_EPISODES,
+    RETRY_SEED_STRIDE,
+    QualityFilter,
+    RecordSettings,
+    default_segment_episodes,
+    plan_slots,
+)
+from parking_dataset.shards import ShardStore, plan_segments
+
+
+def test_default_plan_is_the_papers_dataset() -> None:
+    s = RecordSettings()
+    slots = plan_slots(s)
+    assert len(slots) == PAPER_EPISODES == 272
+    assert s.episodes_per_scenario() == {"perpendicular": 136, "parallel": 136}
+    assert [sl.index for sl in slots] == list(range(272))
+    seeds = [sl.seed(s.seed, 0) for sl in slots]
+    assert seeds == list(range(272))  # episode i gets seed base_seed + i
+    retries = {sl.seed(s.seed, a) for sl in slots for a in range(1, 5)}
+    assert not retries & set(seeds) and len(retries) == 272 * 4  # a replacement seed is never another slot's
+
+
+def test_odd_split_and_retry_rule() -> None:
+    s = RecordSettings(episodes=5, seed=100)
+    assert s.episodes_per_scenario() == {"perpendicular": 3, "parallel": 2}
+    slot = plan_slots(s)[4]
+    assert slot.scenario == "parallel" and slot.seed(s.seed, 2) == 100 + 4 + 2 * RETRY_SEED_STRIDE
+
+
+def test_segments_cover_slots_in_order() -> None:
+    slots = plan_slots(RecordSettings(episodes=11))
+    segs = plan_segments(slots, 4)
+    assert [len(s.slots) for s in segs] == [4, 4, 3]
+    assert [sl.index for s in segs for sl in s.slots] == list(range(11))
+    assert default_segment_episodes(272, 2) == 34 and default_segment_episodes(4, 2) == 1
+
+
+def test_quality_filter_is_the_papers() -> None:
+    q = QualityFilter()
+    assert q.rejection_reason("success", 0.49, 0.49) is None
+    assert q.rejection_reason("success", 0.5, 0.1).startswith("position_error")
+    assert q.rejection_reason("success", 0.1, 0.5).startswith("orientation_error")
+    assert q.rejection_reason("collision", 0.0, 0.0) == "termination=collision"
+    assert q.rejection_reason("timeout", 0.0, 0.0) == "termination=timeout"
+    assert QualityFilter(require_success=False).rejection_reason("max_steps", 0.1, 0.1) is None
+
+
+def test_settings_roundtrip_and_fingerprint() -> None:
+    s = RecordSettings(episodes=6, scenarios=("parallel",), image_size=(64, 96), depth=True)
+    assert RecordSettings.from_dict(s.to_dict()) == s
+    assert s.fingerprint() == RecordSettings.from_dict(s.to_dict()).fingerprint()
+    assert s.fingerprint() != RecordSettings(episodes=7, scenarios=("parallel",)).fingerprint()
+    with pytest.raises(ValueError, match="Unknown scenario"):
+        RecordSettings(scenarios=("diagonal",))
+
+
+def test_manifest_refuses_other_settings(tmp_path) -> None:
+    store = ShardStore(tmp_path / "ds")
+    store.open(RecordSettings(episodes=4), 2, "a/b")
+    store.open(RecordSettings(episodes=4), 2, "a/b")  # same settings: resumes
+    with pytest.raises(ValueError, match="other settings"):
+        store.open(RecordSettings(episodes=5), 2, "a/b")
+
+
+def test_pedestrian_future_static_walker_moving_ego() -> None:
+    # A pedestrian standing at world (5, 2) while the ego drives along x at 1 m per step with yaw 0, then turns.
+    steps = 6
+    poses = np.array([[float(t), 0.0, 0.1 * t] for t in range(steps + 1)])
+    world = np.array([5.0, 2.0])
+    xy = np.zeros((steps + 1, 2, 2))
+    mask = np.zeros((steps + 1, 2))
+    for s, (x, y, yaw) in enumerate(poses):
+        c, si = math.cos(yaw), math.sin(yaw)
+        d = world - [x, y]
+        xy[s, 0] = [c * d[0] + si * d[1], -si * d[0] + c * d[1]]
+        mask[s, 0] = 1.0
+    fut = pedestrian_future(xy, mask, poses)
+    assert fut.shape == (steps, 2, PED_FUTURE, 3)
+    for t in range(steps):
+        n_valid = steps - t
+        # A static walker's future, seen from the ego frame at t, is where it is now.
+        np.testing.assert_allclose(
+            fut[t, 0, :n_valid, :2], np.broadcast_to(xy[t, 0], (n_valid, 2)), atol=1e-9
+        )
+        assert np.all(fut[t, 0, :n_valid, 2] == 1) and np.all(fut[t, 0, n_valid:] == 0)
+    assert np.all(fut[:, 1] == 0)  # an empty slot stays empty
+
+
+def test_downsample_depth_keeps_nearest_and_zeroes_far() -> None:
+    d = np.full((4, 16, 16), 1000.0, dtype=np.float32)
+    d[0, 0, 0] = 3.0
+    d[0, 1, 1] = 2.0
+    d[1, 8:, 8:] = DEPTH_MAX_M + 1
+    out = downsample_depth(d)
+    assert out.shape == (4, 2, 2)
+    assert out[0, 0, 0] == 2.0 and out[1, 1, 1] == 0.0 and np.all(out[2] == 0)
+
+
+def test_rig_metadata_has_every_camera() -> None:
+    rig = rig_metadata((128, 128))
+    assert [c["name"] for c in rig["cameras"]] == ["front", "rear", "left", "right"]
+    k = np.array(rig["cameras"][0]["intrinsics"])
+    assert k.shape == (3, 3) and k[0, 2] == 64.0
+    assert np.array(rig["cameras"][1]["extrinsics"]).shape == (4, 4)
