@@ -9,7 +9,9 @@ Measured:
   network (ACT would otherwise pop from its 100-step queue);
 - a training step (forward, backward, AdamW step) at ``--batch-size``, as samples/s;
   ParkFormer and ACT iterations are interleaved so that load from other processes hits both alike;
-- parameter counts, and peak resident memory of a child process that builds one policy and runs both loops.
+- parameter counts, and the peak resident memory (VmHWM, reset after the imports) of a child process that builds
+  one policy and runs both loops (inference: model + 3 select_action calls; train: + 2 training steps at
+  ``--batch-size``); the RSS after the imports (torch + lerobot, the same for both) is printed beside it.
 
 Usage::
 
@@ -23,7 +25,6 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing as mp
-import resource
 import statistics
 import time
 from pathlib import Path
@@ -154,23 +155,47 @@ class Runner:
         }
 
 
+def _status_mb(field: str) -> float:
+    """A memory field (VmRSS, VmHWM) of /proc/self/status in MB."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith(field + ":"):
+            return float(line.split()[1]) / 1024
+    return float("nan")
+
+
+def _reset_peak_rss() -> None:
+    # Linux: writing 5 to clear_refs resets VmHWM (the peak RSS) to the current RSS, so the import-time peak
+    # (torch, lerobot) does not mask the policy's own peak.
+    try:
+        Path("/proc/self/clear_refs").write_text("5")
+    except OSError:
+        pass
+
+
 def _peak_memory_child(which: str, args: argparse.Namespace, queue: Any) -> None:
     torch.set_num_threads(args.threads)
     from lerobot.policies.act import modeling_act  # noqa: F401
 
-    import lerobot_parkformer  # noqa: F401  (imports before the baseline so it is not counted)
+    import lerobot_parkformer  # noqa: F401  (imports before the baseline so they are not counted)
 
-    base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    _reset_peak_rss()
+    base = _status_mb("VmRSS")
     policy = make_parkformer(args) if which == "parkformer" else make_act(args)
     chunk = policy.config.n_future_steps if which == "parkformer" else policy.config.chunk_size
     r = Runner(which, policy, chunk, args)
     for _ in range(3):
         r.select_once()
-    sel_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    sel_peak = _status_mb("VmHWM")
     for _ in range(2):
         r.train_once()
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    queue.put({"rss_after_imports_MB": base, "peak_rss_inference_MB": sel_peak, "peak_rss_train_MB": peak})
+    queue.put(
+        {
+            "rss_after_imports_MB": base,
+            "peak_rss_inference_MB": sel_peak,
+            "peak_rss_train_MB": _status_mb("VmHWM"),
+            "resettable_peak": Path("/proc/self/clear_refs").exists(),
+        }
+    )
 
 
 def peak_memory(which: str, args: argparse.Namespace) -> dict[str, float]:

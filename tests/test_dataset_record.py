@@ -186,6 +186,8 @@ def test_cli_validate_names_the_problem(recorded: Path, tmp_path: Path, capsys) 
     from parking_dataset.cli import main
 
     assert main(["validate", "--root", str(recorded), "--repo-id", REPO_ID]) == 0
+    assert main(["info", "--root", str(recorded)]) == 0
+    assert "3 episodes, 36 frames" in capsys.readouterr().out
     root = _copy(recorded, tmp_path)
     (root / "meta" / "parking_rig.json").unlink()
     capsys.readouterr()
@@ -222,3 +224,25 @@ def test_push_offline_or_without_token_fails_clearly_and_keeps_the_dataset(
         publish.push_dataset(REPO_ID, recorded)
     assert {p: p.stat().st_mtime_ns for p in recorded.rglob("*") if p.is_file()} == before
     assert LeRobotDataset(REPO_ID, root=recorded, video_backend="pyav").num_frames == 36
+
+
+def test_depth_and_bev_targets(tmp_path: Path) -> None:
+    settings = RecordSettings(
+        episodes=2,
+        max_steps=6,
+        depth=True,
+        bev=True,
+        driver=DRIVER,
+        quality=QualityFilter(max_position_error=1e9, max_orientation_error_deg=1e9, require_success=False),
+    )
+    root = tmp_path / "aux"
+    record_dataset(settings, RecordOptions(repo_id="test/aux", root=root, workers=0, progress=False))
+    ds = LeRobotDataset("test/aux", root=root, video_backend="pyav")
+    item = ds[3]
+    depth, bev = item["observation.depth"], item["observation.bev"]
+    assert depth.shape == (4, 16, 16) and bev.shape == (5, 64, 64)
+    assert float(depth.max()) <= 12.5 and float(depth.min()) >= 0.0 and float(depth.max()) > 0.5
+    assert (
+        set(torch.unique(bev).tolist()) <= {0, 1} and bev[0].sum() > 0
+    )  # the ego is drawn in its own raster
+    assert validate_dataset(root).ok

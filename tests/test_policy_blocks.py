@@ -180,3 +180,36 @@ def test_ablation_switches_change_the_graph():
     b2 = {**batch, "observation.images.front": torch.rand_like(batch["observation.images.front"])}
     torch.testing.assert_close(gt.encode(batch)[0], gt.encode(b2)[0])
     assert _grad_norm(gt, batch, OBS_GOAL) > 0
+
+
+def test_gt_bev_of_another_resolution_is_max_pooled_onto_the_grid():
+    """The env's 200 x 200 raster at 0.1 m lands on the policy's 32 x 32 grid cell by cell (same extent)."""
+    model = ParkformerModel(tiny_config(perception="bev_gt"))
+    fine, coarse = BevSpec(), BevSpec(resolution=0.625)
+    raster = torch.zeros(1, 5, *fine.shape)
+    points = [(1, 3.27, -4.91), (3, -7.5, 8.05), (4, 9.95, -9.95)]
+    for c, x, y in points:
+        i, j = fine.cell_of(x, y)
+        raster[0, c, i, j] = 1.0
+    out = model.resample_bev(raster)
+    assert out.shape == (1, 5, 32, 32) and out.sum() == len(points)
+    for c, x, y in points:
+        i, j = coarse.cell_of(x, y)
+        assert out[0, c, i, j] == 1.0
+
+
+def test_efficientnet_backbone_option(tmp_path):
+    from lerobot_parkformer.lss import EfficientNetBackbone
+
+    bb = EfficientNetBackbone("efficientnet_b0")
+    x = torch.rand(1, 3, 64, 64)
+    assert bb(x).shape == (1, bb.out_channels, 8, 8)
+    # User-supplied weights (nothing is downloaded): a torchvision state_dict file is loaded into the trunk.
+    import torchvision
+
+    ref = torchvision.models.efficientnet_b0(weights=None)
+    torch.save(ref.state_dict(), tmp_path / "b0.pth")
+    loaded = EfficientNetBackbone("efficientnet_b0", str(tmp_path / "b0.pth"))
+    torch.testing.assert_close(loaded.net[0][0].weight, ref.features[0][0].weight)
+    policy_model = ParkformerModel(tiny_config(backbone="efficientnet_b0"))
+    assert policy_model.lss.depth_head.in_channels == bb.out_channels

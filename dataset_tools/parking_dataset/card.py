@@ -76,9 +76,9 @@ def _expert_text(expert: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def card_description(root: Path, repo_id: str) -> str:
+def card_description(root: Path, repo_id: str, meta: LeRobotDatasetMetadata | None = None) -> str:
     """The markdown body of the card's "Dataset Description" section."""
-    meta = LeRobotDatasetMetadata(repo_id, root=root)
+    meta = meta or LeRobotDatasetMetadata(repo_id, root=root)
     info = json.loads((root / DATASET_RELPATH).read_text())
     rig = json.loads((root / RIG_RELPATH).read_text())
     bins = ActionBins.from_dataset_root(root)
@@ -152,7 +152,7 @@ def make_card(root: Path, repo_id: str) -> DatasetCard:
         dataset_info=meta.info,
         license=LICENSE,
         repo_id=repo_id,
-        dataset_description=card_description(root, repo_id),
+        dataset_description=card_description(root, repo_id, meta),
         paper=PAPER,
         url="https://github.com/little-snail-f/ParkFormer",
         citation_bibtex=CITATION,

@@ -222,10 +222,11 @@ def _cmd_record(args: argparse.Namespace) -> int:
     except QualityFilterError as err:
         print(f"error: {err}. The segments recorded so far are kept; rerun to resume.", file=sys.stderr)
         return EXIT_INVALID
-    except (RecordingInterrupted, KeyboardInterrupt) as err:
-        print(
-            f"\nrecording interrupted: {err or 'Ctrl-C'}. Rerun the same command to resume.", file=sys.stderr
-        )
+    except RecordingInterrupted as err:
+        print(f"\nrecording interrupted: {err}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:
+        print("\nrecording interrupted (Ctrl-C). Rerun the same command to resume.", file=sys.stderr)
         return EXIT_INTERRUPTED
     print(
         f"Recorded {result.episodes} episodes, {result.frames} frames into {result.root} in {result.wall_s:.1f} s "

@@ -123,11 +123,12 @@ class _Progress:
         self._thread.start()
 
     def close(self) -> None:
+        """Stop listening (after draining what the workers sent) and close the bar; safe to call twice."""
         if self._thread is not None:
-            # Drain what is left before stopping.
             time.sleep(0.3)
             self._stop.set()
             self._thread.join(timeout=2)
+            self._thread = None
         self.bar.close()
 
 
@@ -287,7 +288,7 @@ def _run_segments(
                 records[job.segment.index] = record
                 store.record_completed(manifest, job.segment.index, record)
     except BrokenProcessPool as err:
-        pool.shutdown(wait=False, cancel_futures=True)
+        _stop_pool(pool)
         raise RecordingInterrupted(
             f"A worker process died ({err}). The {len(records)} segments finished in this run are kept in "
             f"{store.dir}; run the same command again to resume."
@@ -296,4 +297,7 @@ def _run_segments(
         _stop_pool(pool)
         raise
     pool.shutdown(wait=True)
+    progress.close()  # drain the queue before closing it
+    q.close()
+    q.join_thread()
     return records

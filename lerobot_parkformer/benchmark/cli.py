@@ -188,6 +188,7 @@ def main(argv: list[str] | None = None) -> int:
         for row in rows:
             video_runs = {i: str(out / "videos" / f"{row.name}_{scenario}_{i:03d}.mp4") for i in vids}
             t0 = time.time()
+            code_before = M.code_digest()
             if row.kind == "expert":
                 recs = R.run_expert(
                     runs,
@@ -214,9 +215,17 @@ def main(argv: list[str] | None = None) -> int:
                 "videos": [video_runs[i] for i in vids],
                 "runs": [r.to_dict() for r in recs],
                 "provenance": {
-                    k: table["meta"][k] for k in ("command", "git_commit", "code_digest", "date", "machine")
+                    **{k: table["meta"][k] for k in ("command", "git_commit", "date", "machine")},
+                    "code_digest": code_before,
                 },
             }
+            code_after = M.code_digest()
+            if code_after["sha256"] != code_before["sha256"]:
+                # Another checkout edit landed while the row ran: the row mixes code versions. Say so.
+                entry["provenance"]["code_digest_after"] = code_after
+                print(
+                    f"   WARNING: source files changed while {row.name} {scenario} ran (code digest differs)"
+                )
             if row.kind == "policy" and args.lerobot_eval_check > 0:
                 chk = R.run_lerobot_eval(
                     row.policy_path,

@@ -305,6 +305,12 @@ def _fmt_opt(x: Any, fmt: str = ".1f") -> str:
     return "-" if x is None else format(x, fmt)
 
 
+def _fmt_ms(x: float | None) -> str:
+    if x is None:
+        return "-"
+    return f"{x:.0f}" if x >= 100 else f"{x:.3g}"
+
+
 def write_json(table: dict, path: str | Path) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w") as f:
@@ -351,7 +357,7 @@ def markdown_table(table: dict) -> str:
         proto = sc["protocol"]
         lines.append(
             f"## {scenario} ({proto['n_runs']} runs: slots {proto['slots']}, {proto['n_start_poses']} start poses, "
-            f"{proto['n_repetitions']} repetitions, pedestrians on, timeout {proto['timeout_s']:.0f} s; "
+            f"{proto['n_repetitions']} repetition{'s' if proto['n_repetitions'] != 1 else ''}, pedestrians on, timeout {proto['timeout_s']:.0f} s; "
             f"protocol digest `{proto['digest'][:16]}`)"
         )
         lines.append("")
@@ -367,7 +373,7 @@ def markdown_table(table: dict) -> str:
             lines.append(
                 f"| {row} | {_fmt_rate(s['SR'])} | {_fmt_mean(s['PE_m'])} | {_fmt_mean(s['OE_deg'])} | "
                 f"{_fmt_rate(s['CR'])} | {_fmt_rate(s['strict_SR'])} | {_fmt_rate(s['TR'])} | "
-                f"{_fmt_mean(s['APT_s'], 1)} | {_fmt_opt(lat['median'], '.3g')}{bs} | "
+                f"{_fmt_mean(s['APT_s'], 1)} | {_fmt_ms(lat['median'])}{bs} | "
                 f"{rs.get('checkpoint') or '-'} | {rs.get('training_budget') or '-'} |"
             )
         lines.append("")
@@ -395,6 +401,8 @@ def markdown_table(table: dict) -> str:
                     f" (evaluated {pv.get('date', '?')}, commit `{str(pv.get('git_commit', '?'))[:12]}`, "
                     f"code `{(pv.get('code_digest') or {}).get('sha256', '?')[:12]}`)"
                 )
+                if pv.get("code_digest_after"):
+                    when += " WARNING: the sources changed while this row ran"
             lines.append(f"- {row}: {term}; collisions with: {coll}{when}")
         lines.append("")
         lines.append(f"Seeds ({len(proto['seeds'])}): first {proto['seeds'][:6]} ... (all in table.json)")

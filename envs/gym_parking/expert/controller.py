@@ -44,6 +44,10 @@ class TrackerConfig:
     convergence_length: float = 1.6
     """L of the lateral feedback, m: errors decay over about this distance of travel."""
     damping: float = 1.0
+    final_heading_distance: float = 1.2
+    """Over the last metres of a final straight, steer on the heading error alone, m ..."""
+    final_heading_length: float = 0.6
+    """... making it decay over about this distance, m."""
     steer_lookahead_time: float = 0.2
     """Curvature feed-forward is read this far ahead (times the speed), s: the wheel lags the command."""
     transition_distance: float = 0.4
@@ -61,7 +65,9 @@ def gear_segments(path: SampledPath) -> list[tuple[int, int]]:
     """(first, last) sample indices of each constant-gear stretch; neighbours share the cusp sample."""
     d = path.direction
     cuts = [0] + [i for i in range(1, len(d) - 1) if d[i] != d[i - 1]] + [len(d) - 1]
-    return [(cuts[k], cuts[k + 1]) for k in range(len(cuts) - 1) if cuts[k + 1] > cuts[k]] or [(0, len(d) - 1)]
+    return [(cuts[k], cuts[k + 1]) for k in range(len(cuts) - 1) if cuts[k + 1] > cuts[k]] or [
+        (0, len(d) - 1)
+    ]
 
 
 def speed_profile(
@@ -129,7 +135,9 @@ class PathTracker:
         for a, b in self.segments:
             d = int(path.direction[a])
             vmax = self.cfg.speed_forward if d > 0 else self.cfg.speed_reverse
-            self.profiles.append(speed_profile(path.s[a : b + 1], path.curvature[a : b + 1], vmax, params, self.cfg))
+            self.profiles.append(
+                speed_profile(path.s[a : b + 1], path.curvature[a : b + 1], vmax, params, self.cfg)
+            )
         self.finished = False
         self.standstill_time = 0.0
         # Reference speed along the whole path (for the pedestrian forecast).
@@ -204,6 +212,10 @@ class PathTracker:
         i = self.idx
         # Errors of the rear axle against the path point (path heading = car heading along the path).
         px, py, pyaw = path.x[i], path.y[i], path.yaw[i]
+        # Interpolate between samples (the path heading moves 0.6 deg per 5 cm sample on a full-lock arc).
+        along = (x - px) * math.cos(pyaw) + (y - py) * math.sin(pyaw)
+        k_here = float(path.curvature[i if d * along >= 0 or i == a else i - 1])
+        pyaw = pyaw + k_here * along
         e = -(x - px) * math.sin(pyaw) + (y - py) * math.cos(pyaw)
         e_th = float(wrap_angle(yaw - pyaw))
         standing = abs(speed) < p.standstill_speed
@@ -214,19 +226,26 @@ class PathTracker:
         s = path.s
         look = s[i] + max(abs(speed), 0.05) * cfg.steer_lookahead_time
         j = min(b - 1, max(i, int(np.searchsorted(s, look, side="left")))) if b > a else a
+        rem = float(s[b] - s[i]) - d * along  # remaining distance in this segment
         L = cfg.convergence_length
-        k_cmd = float(path.curvature[j]) - e / L**2 - 2.0 * cfg.damping / L * d * e_th
+        last = self.seg == len(self.segments) - 1
+        if last and rem < cfg.final_heading_distance and abs(path.curvature[b - 1]) < 1e-9:
+            # Last metres of the final straight: the heading tolerance (0.5 deg) is far tighter than the
+            # position one (0.5 m), so correct heading only, faster.
+            k_cmd = -d * e_th / cfg.final_heading_length
+        else:
+            k_cmd = float(path.curvature[j]) - e / L**2 - 2.0 * cfg.damping / L * d * e_th
         k_max = math.tan(p.max_steer) / p.wheelbase
         k_cmd = float(np.clip(k_cmd, -k_max, k_max))
         steer_cmd = math.atan(p.wheelbase * k_cmd) / p.max_steer
 
-        # Remaining distance, projected: the nearest sample may lie up to half a step behind the car.
-        rem = float(s[b] - s[i]) - d * ((x - px) * math.cos(pyaw) + (y - py) * math.sin(pyaw))
         self.standstill_time = self.standstill_time + 0.1 if standing else 0.0
         if not self.moving:
             # Segment start: engage the gear and pre-steer at a standstill, so the car starts on its arc.
             target = math.atan(p.wheelbase * float(path.curvature[a]))
-            aligned = abs(steer - target) < cfg.align_tolerance or (hurry and self.standstill_time >= cfg.max_align_time)
+            aligned = abs(steer - target) < cfg.align_tolerance or (
+                hurry and self.standstill_time >= cfg.max_align_time
+            )
             if standing and (gear == 1) == want_reverse and aligned:
                 self.moving = True
             else:
@@ -240,7 +259,9 @@ class PathTracker:
                     self.idx = self.segments[self.seg][0]
                     self.moving = False
                     nk = float(path.curvature[self.idx])
-                    return TrackerOutput(-1.0, math.atan(p.wheelbase * nk) / p.max_steer, want_reverse, False, False)
+                    return TrackerOutput(
+                        -1.0, math.atan(p.wheelbase * nk) / p.max_steer, want_reverse, False, False
+                    )
                 self.finished = True
                 return TrackerOutput(-1.0, steer / p.max_steer, want_reverse, True, False)
             return TrackerOutput(-1.0, steer_cmd, want_reverse, False, False)
@@ -269,19 +290,21 @@ class YieldConfig:
     """Prediction step, s."""
     lookahead: float = 6.0
     """Length of the path ahead that is checked, m (across cusps)."""
-    early: float = 0.5
+    early: float = 0.4
     """The car may reach a pose this much before its forecast, s."""
-    late: float = 1.5
+    late: float = 1.0
     """... or still be there this much after it, s."""
-    margin: float = 0.55
+    margin: float = 0.4
     """Clearance kept between a predicted pedestrian disc and the car's outline, m."""
     moving_speed: float = 0.2
     """A pedestrian slower than this counts as standing; its last faster velocity is also predicted, m/s."""
-    clear_steps: int = 3
+    clear_steps: int = 2
     """Go again only after this many clear control steps in a row."""
 
 
-def pedestrians_world(obs_peds: np.ndarray, ego: tuple[float, float, float]) -> list[tuple[np.ndarray, list[np.ndarray]]]:
+def pedestrians_world(
+    obs_peds: np.ndarray, ego: tuple[float, float, float]
+) -> list[tuple[np.ndarray, list[np.ndarray]]]:
     """Current world position and candidate world velocities of each observed pedestrian.
 
     ``obs_peds`` is the env's (K, H, 7) ego-frame history [pos(2), vel(2), acc(2), mask]. Candidate velocities:
@@ -331,7 +354,11 @@ class PedestrianGuard:
         self.clear_count = self.cfg.clear_steps
 
     def hazard(
-        self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray, times: np.ndarray
+        self,
+        obs_peds: np.ndarray,
+        ego_centre: tuple[float, float, float],
+        swept: np.ndarray,
+        times: np.ndarray,
     ) -> bool:
         """Whether a pedestrian may come within the margin of the car at one of the rear-axle poses ``swept``
         (the current pose first, then the path ahead) around the time ``times`` the car is there.
@@ -363,7 +390,11 @@ class PedestrianGuard:
         return bool(((d < thr_a[None, :]) & when).any())
 
     def must_hold(
-        self, obs_peds: np.ndarray, ego_centre: tuple[float, float, float], swept: np.ndarray, times: np.ndarray
+        self,
+        obs_peds: np.ndarray,
+        ego_centre: tuple[float, float, float],
+        swept: np.ndarray,
+        times: np.ndarray,
     ) -> bool:
         """``hazard`` with hysteresis: once holding, stay until ``clear_steps`` clear steps in a row."""
         if self.hazard(obs_peds, ego_centre, swept, times):

@@ -59,7 +59,7 @@ def _attempts(coarse: PlannerConfig, first: str, second: str) -> tuple[PlannerCo
 
 # Budgets are in expansions (deterministic: the same episode plans the same path on a busy machine); the time
 # limit is only a safety net.
-_COARSE = {"time_limit": 3.0, "max_expansions": 300}
+_COARSE = {"time_limit": 10.0, "max_expansions": 300}
 PERPENDICULAR_PLANNER = _attempts(PlannerConfig(turn_radius=4.7, margin=0.2, **_COARSE), "forward", "reverse")
 PARALLEL_PLANNER = _attempts(
     PlannerConfig(turn_radius=4.6, margin=0.15, soft_clearance=0.4, **_COARSE), "reverse", "forward"
@@ -88,7 +88,9 @@ class ExpertConfig:
     max_replans: int = 4
 
 
-def ego_pose_from_obs(obs: dict[str, Any], slot_x: float, slot_y: float, slot_yaw: float) -> tuple[float, float, float]:
+def ego_pose_from_obs(
+    obs: dict[str, Any], slot_x: float, slot_y: float, slot_yaw: float
+) -> tuple[float, float, float]:
     """Body-centre world pose of the ego from the observation's ``goal`` (slot centre and heading, ego frame)."""
     gx, gy, gpsi = (float(v) for v in obs["goal"])
     yaw = float(wrap_angle(slot_yaw - gpsi))
@@ -97,18 +99,39 @@ def ego_pose_from_obs(obs: dict[str, Any], slot_x: float, slot_y: float, slot_ya
 
 
 class ParkingExpert:
-    """Scripted driver for ``ParkingEnv``: Reeds-Shepp / hybrid A* planning, path tracking, pedestrian yielding."""
+    """Scripted driver for ``ParkingEnv``: Reeds-Shepp / hybrid A* planning, path tracking, pedestrian yielding.
 
-    def __init__(self, config: ExpertConfig | None = None, snap: Snapper | None = None) -> None:
+    Args:
+        config: tuning (planner attempts, tracker gains, yielding); defaults are the measured ones.
+        snap: round every action onto action bins before returning it: an ``ActionBins`` (or anything with a
+            ``snap(action)`` method), ``True`` for ``gym_parking.action_bins.DEFAULT_ACTION_BINS``, or None/False
+            for raw controls. The dataset records (and the env executes) snapped controls, so the expert is
+            measured with them.
+    """
+
+    def __init__(self, config: ExpertConfig | None = None, snap: Snapper | bool | None = None) -> None:
         self.config = config or ExpertConfig()
-        self.snap = snap
+        if snap is True:
+            from ..action_bins import DEFAULT_ACTION_BINS
+
+            snap = DEFAULT_ACTION_BINS
+        self.snap: Snapper | None = snap or None
         self.env: ParkingEnv | None = None
+        self.tracker: PathTracker | None = None
+        self.last_plan: PlanResult | None = None
         self.plan_time = 0.0
         self.act_time = 0.0
         self.steps = 0
         self.replans = 0
         self.holds = 0
         self.failed_plan = False
+
+    def planned_path_xy(self) -> np.ndarray | None:
+        """(N, 2) world body-centre points of the path the expert is following now (for drawing), or None."""
+        if self.tracker is None:
+            return None
+        path, off = self.tracker.path, self.params.rear_axle_offset
+        return np.stack([path.x + off * np.cos(path.yaw), path.y + off * np.sin(path.yaw)], axis=1)
 
     # ------------------------------------------------------------------ episode setup
     def reset(self, env: Any) -> None:
@@ -141,13 +164,14 @@ class ParkingExpert:
         self.replans = 0
         self.holds = 0
         self.failed_plan = False
-        self.tracker: PathTracker | None = None
-        self.last_plan: PlanResult | None = None
+        self.tracker = None
+        self.last_plan = None
         self._plan_from(centre_to_rear(e.x, e.y, e.yaw, self.params.rear_axle_offset))
         # Planning time of the episode includes building the clearance map.
         self.plan_time = time.perf_counter() - t0
 
     def _plan_from(self, rear: tuple[float, float, float]) -> bool:
+        """Plan from a rear-axle pose with the attempts of this scenario; False if none finds a path."""
         t0 = time.perf_counter()
         for pc in self.planner_configs:
             res = Planner(self.cmap, self.params, pc).plan(rear, self.goal)
@@ -166,10 +190,12 @@ class ParkingExpert:
     def act(self, obs: dict[str, Any]) -> np.ndarray:
         """The action (3,) float32 [throttle_brake, steer, reverse] for this observation (snapped if configured)."""
         t0 = time.perf_counter()
+        planning_before = self.plan_time
         a = self._act(obs)
         if self.snap is not None:
             a = np.asarray(self.snap.snap(a), dtype=np.float32)
-        self.act_time += time.perf_counter() - t0
+        # Per-step cost without re-planning (that is counted in plan_time).
+        self.act_time += time.perf_counter() - t0 - (self.plan_time - planning_before)
         self.steps += 1
         return a
 
@@ -188,10 +214,23 @@ class ParkingExpert:
             self.replans += 1
             if self._plan_from(rear):
                 out = self.tracker.step(rear, speed, steer, gear, hurry)
-        if out.done and self.tracker is tr and self.replans < self.config.max_replans and self._needs_correction(centre):
-            self.replans += 1
-            if self._plan_from(rear):
-                out = self.tracker.step(rear, speed, steer, gear, hurry)
+        if out.done and self.tracker is tr and self.replans < self.config.max_replans:
+            pe, oe = self._goal_errors(centre)
+            if pe > self.config.correct_position:
+                self.replans += 1
+                if self._plan_from(rear):
+                    out = self.tracker.step(rear, speed, steer, gear, hurry)
+            elif oe > self.config.correct_heading_deg:
+                # Close but skewed: straighten up with a short out-and-back along the slot axis, starting in
+                # the gear opposite to the last move (so the car re-enters the slot as before).
+                self.replans += 1
+                last_dir = int(tr.path.direction[-1])
+                t0 = time.perf_counter()
+                path = self._shuffle_planner().shuffle(rear, self.goal.pose, -last_dir)
+                self.plan_time += time.perf_counter() - t0
+                if path is not None:
+                    self.tracker = PathTracker(path, self.params, self.config.tracker)
+                    out = self.tracker.step(rear, speed, steer, gear, hurry)
         pedal = out.pedal
         if not self.tracker.finished:
             swept, times = self._swept(rear, speed)
@@ -199,7 +238,9 @@ class ParkingExpert:
                 if pedal > -1.0 or abs(speed) >= p.standstill_speed:
                     self.holds += 1
                 pedal = -1.0
-        return np.array([pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0], dtype=np.float32)
+        return np.array(
+            [pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0], dtype=np.float32
+        )
 
     def _swept(self, rear: tuple[float, float, float], speed: float) -> tuple[np.ndarray, np.ndarray]:
         """Rear-axle poses the car occupies now and along its path ahead, with the forecast times it gets there."""
@@ -208,16 +249,23 @@ class ParkingExpert:
         poses = np.stack([tr.path.x[idx], tr.path.y[idx], tr.path.yaw[idx]], axis=1)
         return np.concatenate([np.array([rear]), poses], axis=0), np.concatenate([[0.0], times])
 
-    def _needs_correction(self, centre: tuple[float, float, float]) -> bool:
+    def _goal_errors(self, centre: tuple[float, float, float]) -> tuple[float, float]:
+        """(position error m, orientation error deg) of a body-centre pose against the target slot."""
         t = self.env.scene.target
         _, _, pe, oe = slot_errors(*centre, t.x, t.y, t.yaw, self.env.either_heading)
-        return pe > self.config.correct_position or oe > self.config.correct_heading_deg
+        return pe, oe
+
+    def _shuffle_planner(self) -> Planner:
+        """A planner with the last (smallest) margin, for the short correction moves inside the slot."""
+        return Planner(self.cmap, self.params, self.planner_configs[-1])
 
     def _inside_success_box(self, centre: tuple[float, float, float]) -> bool:
         """Whether the env would count a standstill here towards success (its tolerances, slightly shrunk)."""
         t, tol = self.env.scene.target, self.env.tolerance
         lon, lat, _, oe = slot_errors(*centre, t.x, t.y, t.yaw, self.env.either_heading)
-        return abs(lon) <= tol.longitudinal + 0.1 and abs(lat) <= tol.lateral + 0.1 and oe <= tol.yaw_deg + 1.0
+        return (
+            abs(lon) <= tol.longitudinal + 0.1 and abs(lat) <= tol.lateral + 0.1 and oe <= tol.yaw_deg + 1.0
+        )
 
 
 @dataclass
@@ -250,17 +298,29 @@ def run_expert_episodes(
     seed: int = 0,
     max_pedestrians: int = 4,
     slot_split: str = "all",
-    snap: Snapper | None = None,
+    snap: Snapper | bool | None = True,
     config: ExpertConfig | None = None,
     env_kwargs: dict | None = None,
     progress: bool = False,
 ) -> list[EpisodeRecord]:
-    """Run the expert for ``episodes`` episodes with seeds ``seed, seed+1, ...`` (state-only env)."""
+    """Run the expert for ``episodes`` episodes with seeds ``seed, seed+1, ...`` on the state-only env.
+
+    Args:
+        scenario: ``perpendicular`` or ``parallel``.
+        episodes, seed: the sweep; episode k uses ``env.reset(seed=seed + k)``.
+        max_pedestrians, slot_split: env options (``slot_split``: ``train`` / ``eval`` / ``all``).
+        snap: action bins to snap the controls to (default: the dataset's bins), or None for raw controls.
+        config: expert tuning.
+        env_kwargs: further ``ParkingEnv`` keyword arguments.
+        progress: print one line per episode.
+    """
     import gymnasium as gym
 
     import gym_parking  # noqa: F401  (registers the ids)
 
-    gym_id = {"perpendicular": "gym_parking/Perpendicular-v0", "parallel": "gym_parking/Parallel-v0"}[scenario]
+    gym_id = {"perpendicular": "gym_parking/Perpendicular-v0", "parallel": "gym_parking/Parallel-v0"}[
+        scenario
+    ]
     env = gym.make(
         gym_id,
         use_cameras=False,
@@ -309,3 +369,47 @@ def run_expert_episodes(
             )
     env.close()
     return records
+
+
+def summarize(records: list[EpisodeRecord], pe_target: float = 0.5, oe_target: float = 0.5) -> dict[str, Any]:
+    """Aggregate figures of a sweep: SR/CR/TR (%), PE/OE (means over successes), share of all episodes that
+    succeed within ``pe_target`` m and ``oe_target`` deg, parking time (s) and timing (ms)."""
+    n = len(records)
+    if n == 0:
+        return {"episodes": 0}
+    ok = [r for r in records if r.success]
+    pe = np.array([r.position_error for r in ok]) if ok else np.zeros(0)
+    oe = np.array([r.orientation_error for r in ok]) if ok else np.zeros(0)
+    plan = np.array([r.plan_time for r in records]) * 1e3
+    return {
+        "episodes": n,
+        "success_rate": 100.0 * len(ok) / n,
+        "collision_rate": 100.0 * sum(r.collision for r in records) / n,
+        "timeout_rate": 100.0 * sum(r.timeout for r in records) / n,
+        "out_of_map_rate": 100.0 * sum(r.termination == "out_of_map" for r in records) / n,
+        "position_error": float(pe.mean()) if ok else float("nan"),
+        "orientation_error": float(oe.mean()) if ok else float("nan"),
+        "within_target": 100.0 * float(((pe < pe_target) & (oe < oe_target)).sum()) / n,
+        "parking_time": float(np.mean([r.parking_time for r in ok])) if ok else float("nan"),
+        "plan_ms_mean": float(plan.mean()),
+        "plan_ms_p95": float(np.percentile(plan, 95)),
+        "plan_ms_max": float(plan.max()),
+        "step_ms_mean": 1e3 * float(np.mean([r.step_time for r in records])),
+        "hold_steps_mean": float(np.mean([r.holds for r in records])),
+        "failures": [
+            {
+                "seed": r.seed,
+                "termination": r.termination,
+                "pe": r.position_error,
+                "oe": r.orientation_error,
+                "collided_with": r.collided_with,
+            }
+            for r in records
+            if not r.success
+        ],
+        "imprecise": [
+            {"seed": r.seed, "pe": r.position_error, "oe": r.orientation_error}
+            for r in ok
+            if not (r.position_error < pe_target and r.orientation_error < oe_target)
+        ],
+    }

@@ -90,7 +90,14 @@ def sample_primitives(
 
     Every primitive contributes its end point exactly, so cusps and curvature changes are sample points.
     """
-    xs, ys, yaws, ks, ds, ss = [np.array([start[0]])], [np.array([start[1]])], [np.array([start[2]])], [], [], []
+    xs, ys, yaws, ks, ds, ss = (
+        [np.array([start[0]])],
+        [np.array([start[1]])],
+        [np.array([start[2]])],
+        [],
+        [],
+        [],
+    )
     x0, y0, yaw0 = start
     s0 = 0.0
     ss.append(np.array([0.0]))
@@ -115,11 +122,19 @@ def sample_primitives(
         k = np.zeros(1)
         d = np.ones(1, dtype=np.int8)
     return SampledPath(
-        np.concatenate(xs), np.concatenate(ys), np.concatenate(yaws), k, d, np.concatenate(ss), list(primitives)
+        np.concatenate(xs),
+        np.concatenate(ys),
+        np.concatenate(yaws),
+        k,
+        d,
+        np.concatenate(ss),
+        list(primitives),
     )
 
 
-def primitives_end(start: tuple[float, float, float], primitives: list[Primitive]) -> tuple[float, float, float]:
+def primitives_end(
+    start: tuple[float, float, float], primitives: list[Primitive]
+) -> tuple[float, float, float]:
     """End pose of a chain of primitives (no sampling)."""
     x, y, yaw = start
     for p in primitives:
@@ -255,7 +270,9 @@ class CarChecker:
         self.cover = np.stack([rear + seg * (np.arange(circles) + 0.5), np.zeros(circles)], axis=1)
         self.cover_radius = math.hypot(seg / 2.0, hw)
         n_in = max(2, math.ceil((params.length - 2 * hw) / 0.4) + 1)
-        self.inner = np.stack([np.linspace(rear + hw, rear + params.length - hw, n_in), np.zeros(n_in)], axis=1)
+        self.inner = np.stack(
+            [np.linspace(rear + hw, rear + params.length - hw, n_in), np.zeros(n_in)], axis=1
+        )
         self.half_width = hw
         self.template = footprint_template(params, spacing=min(0.2, 2 * margin))
 
@@ -292,7 +309,9 @@ class CarChecker:
         return ok
 
 
-def box_sdf(points: np.ndarray, poses: np.ndarray, x_min: float, x_max: float, half_width: float) -> np.ndarray:
+def box_sdf(
+    points: np.ndarray, poses: np.ndarray, x_min: float, x_max: float, half_width: float
+) -> np.ndarray:
     """Signed distance from points (M, 2) to car rectangles at rear-axle poses (N, 3) -> (N, M).
 
     The rectangle spans ``[x_min, x_max] x [-half_width, half_width]`` in each pose's frame; negative inside.

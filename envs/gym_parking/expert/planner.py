@@ -132,7 +132,9 @@ class PlanResult:
 class Planner:
     """Hybrid A* with Reeds-Shepp shots over a ``ClearanceMap``."""
 
-    def __init__(self, cmap: ClearanceMap, params: VehicleParams, config: PlannerConfig | None = None) -> None:
+    def __init__(
+        self, cmap: ClearanceMap, params: VehicleParams, config: PlannerConfig | None = None
+    ) -> None:
         self.cmap = cmap
         self.params = params
         self.config = config or PlannerConfig()
@@ -181,7 +183,9 @@ class Planner:
         return self.checker.free(np.array([pose], dtype=np.float64))
 
     # ------------------------------------------------------------------ goal
-    def _goal_options(self, goal: GoalSpec) -> list[tuple[tuple[float, float, float], list[Primitive], float]]:
+    def _goal_options(
+        self, goal: GoalSpec
+    ) -> list[tuple[tuple[float, float, float], list[Primitive], float]]:
         """(pre-runway pose, runway primitives, bonus) for each runway whose straight is collision-free."""
         gx, gy, gyaw = goal.pose
         out = []
@@ -218,6 +222,29 @@ class Planner:
             ok, clear, step = self.check_along(pose, prims)
             if ok:
                 return prims, cost + self.clearance_cost(clear, step)
+        return None
+
+    def shuffle(
+        self, rear: tuple[float, float, float], goal: tuple[float, float, float], first_direction: int
+    ) -> SampledPath | None:
+        """A straight out-and-back along the goal's axis that ends at ``goal``, for a final heading correction.
+
+        Reeds-Shepp paths for a sub-degree heading error are centimetre arcs no car can drive; two straights of
+        about a metre give the tracker's heading feedback room to settle instead. Tried with ``first_direction``
+        first, then the other way, for decreasing lengths; None if none is collision-free.
+        """
+        gx, gy, gyaw = goal
+        c, s = math.cos(gyaw), math.sin(gyaw)
+        t = (rear[0] - gx) * c + (rear[1] - gy) * s  # where the car sits along the axis
+        on_axis = (gx + t * c, gy + t * s, gyaw)
+        for length in (1.2, 0.9, 0.6):
+            for d1 in (first_direction, -first_direction):
+                back = d1 * t + length  # length of the return leg that ends at the goal
+                if back < 0.4:
+                    continue
+                prims = [Primitive(0.0, d1, length), Primitive(0.0, -d1, back)]
+                if self.check_along(on_axis, prims)[0]:
+                    return sample_primitives(on_axis, prims, step=0.05)
         return None
 
     # ------------------------------------------------------------------ search
@@ -284,12 +311,17 @@ class Planner:
             shot_options = options
             prefixes[0] = []
             nodes.append((start[0], start[1], start[2], 0.0, -1, None, 0, None))
-        open_heap = [(n[3] + c.heuristic_weight * self._heuristic(n[0], n[1], n[2], target), i) for i, n in enumerate(nodes)]
+        open_heap = [
+            (n[3] + c.heuristic_weight * self._heuristic(n[0], n[1], n[2], target), i)
+            for i, n in enumerate(nodes)
+        ]
         heapq.heapify(open_heap)
         closed: dict[tuple[int, int, int], float] = {}
         best: tuple[float, int, list[Primitive]] | None = None
         expansions = shots = since_best = 0
-        step_samples = np.linspace(0.0, c.step_length, max(2, math.ceil(c.step_length / c.check_step)) + 1)[1:]
+        step_samples = np.linspace(0.0, c.step_length, max(2, math.ceil(c.step_length / c.check_step)) + 1)[
+            1:
+        ]
         while open_heap:
             f, idx = heapq.heappop(open_heap)
             x, y, yaw, g, parent, _, d_prev, k_prev = nodes[idx]
@@ -323,16 +355,53 @@ class Planner:
         if best is None:
             return PlanResult(None, math.inf, expansions, shots, elapsed)
         total, idx, tail = best
-        chain: list[Primitive] = []
-        while nodes[idx][4] >= 0:
-            chain.append(nodes[idx][5])
-            idx = nodes[idx][4]
-        prims = prefixes[idx] + chain[::-1] + tail
+        chain_idx = [idx]
+        while nodes[chain_idx[-1]][4] >= 0:
+            chain_idx.append(nodes[chain_idx[-1]][4])
+        chain_idx.reverse()  # root first
+        steps = [nodes[n][5] for n in chain_idx[1:]]
+        prims = self._shortcut(start, nodes, chain_idx, prefixes[chain_idx[0]], steps, tail, from_goal)
         if from_goal:
             prims = reverse_primitives(prims)
         prims = merge_primitives(prims)
         path = sample_primitives(start, prims, step=0.05)
         return PlanResult(path, total, expansions, shots, elapsed, prims)
+
+    def _shortcut(self, start, nodes, chain_idx, prefix, steps, tail, from_goal: bool, tries: int = 12):
+        """Replace the tree part of a solution by one Reeds-Shepp word where that is cheaper and collision-free.
+
+        The search tree's 1 m arcs weave; a direct word from the start to a later tree node (or, searching from
+        the goal, from an early tree node to the start) often drives the same manoeuvre in fewer, longer pieces.
+        Returns the primitives in search order (un-parking order when ``from_goal``).
+        """
+        best = prefix + steps + tail
+        best_cost = self.path_cost(merge_primitives(best), flip=from_goal)
+        n = len(chain_idx)
+        if from_goal:
+            # Un-parking order: root ... node k, then a direct word from node k to the start.
+            for k in list(range(n - 1))[:tries]:
+                node = nodes[chain_idx[k]]
+                head = prefix + steps[:k]
+                d_prev, k_prev = (head[-1].direction, head[-1].curvature) if head else (0, None)
+                res = self.shot((node[0], node[1], node[2]), [(start, [], 0.0)], d_prev, k_prev, flip=True)
+                if res is None:
+                    continue
+                cand = head + res[0]
+                cost = self.path_cost(merge_primitives(cand), flip=True)
+                if cost < best_cost - 0.1:
+                    return cand
+            return best
+        # Driving order: a direct word from the start to node k, then the rest of the tree and the shot.
+        for k in list(range(n - 1, 0, -1))[:tries]:
+            node = nodes[chain_idx[k]]
+            res = self.shot(start, [((node[0], node[1], node[2]), [], 0.0)])
+            if res is None:
+                continue
+            cand = res[0] + steps[k:] + tail
+            cost = self.path_cost(merge_primitives(cand))
+            if cost < best_cost - 0.1:
+                return cand
+        return best
 
     def _expand(self, idx, nodes, open_heap, closed, step_samples, target, flip: bool) -> None:
         c = self.config
@@ -354,7 +423,11 @@ class Planner:
             if not free[j]:
                 continue
             prim = Primitive(float(ks[j]), int(ds[j]), c.step_length)
-            g2 = g + self.path_cost([prim], d_prev, k_prev, flip) + self.clearance_cost(clear[j], c.step_length / n)
+            g2 = (
+                g
+                + self.path_cost([prim], d_prev, k_prev, flip)
+                + self.clearance_cost(clear[j], c.step_length / n)
+            )
             nx, ny, nyaw = float(xc[j, -1]), float(yc[j, -1]), float(wrap_angle(yaw_c[j, -1]))
             key = self._key(nx, ny, nyaw)
             if key in closed and closed[key] <= g2:

@@ -1,0 +1,321 @@
+"""The scripted expert: Reeds-Shepp conversion, planner geometry, pedestrian yielding and closed-loop success."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import rsplan
+import shapely
+
+import gym_parking  # noqa: F401  (registers the env ids)
+from gym_parking.action_bins import DEFAULT_ACTION_BINS
+from gym_parking.expert import ParkingExpert, run_expert_episodes, summarize
+from gym_parking.expert.cli import main as cli_main
+from gym_parking.expert.controller import PedestrianGuard, gear_segments, speed_profile
+from gym_parking.expert.expert import ego_pose_from_obs
+from gym_parking.expert.geometry import (
+    ClearanceMap,
+    Primitive,
+    box_corners,
+    centre_to_rear,
+    footprint_template,
+    primitives_end,
+    rear_to_centre,
+    sample_primitives,
+)
+from gym_parking.expert.planner import reeds_shepp_words, reverse_primitives
+from gym_parking.pedestrians import PEDESTRIAN_RADIUS, Pedestrian
+from gym_parking.vehicle import VehicleParams, footprint, wrap_angle
+
+GYM_IDS = {"perpendicular": "gym_parking/Perpendicular-v0", "parallel": "gym_parking/Parallel-v0"}
+PARAMS = VehicleParams()
+
+
+def _env(scenario: str, **kwargs):
+    return gym.make(GYM_IDS[scenario], use_cameras=False, render_mode=None, **kwargs)
+
+
+# ---------------------------------------------------------------------------------------------- geometry
+def test_centre_rear_roundtrip() -> None:
+    rear = centre_to_rear(3.0, -2.0, 0.7, PARAMS.rear_axle_offset)
+    assert math.hypot(rear[0] - 3.0, rear[1] + 2.0) == pytest.approx(PARAMS.rear_axle_offset)
+    assert rear_to_centre(*rear, PARAMS.rear_axle_offset) == pytest.approx((3.0, -2.0, 0.7))
+
+
+def test_primitives_sample_to_their_end() -> None:
+    prims = [Primitive(0.2, 1, 2.0), Primitive(0.0, -1, 1.5), Primitive(-0.2, -1, 3.0)]
+    sp = sample_primitives((1.0, 2.0, 0.3), prims, step=0.05)
+    assert sp.end_pose == pytest.approx(primitives_end((1.0, 2.0, 0.3), prims))
+    assert sp.length == pytest.approx(6.5)
+    # Consecutive samples are at most a step apart and the driven distance matches the arc length.
+    d = np.hypot(np.diff(sp.x), np.diff(sp.y))
+    assert d.max() <= 0.05 + 1e-9
+    assert d.sum() == pytest.approx(6.5, rel=1e-3)
+    # Driving a path backwards returns to its start.
+    back = primitives_end(sp.end_pose, reverse_primitives(prims))
+    assert back == pytest.approx((1.0, 2.0, 0.3), abs=1e-9)
+
+
+def test_reeds_shepp_words_reach_goal_and_match_rsplan_shortest() -> None:
+    rng = np.random.default_rng(0)
+    radius = 4.7
+    for _ in range(40):
+        start = (float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5)), float(rng.uniform(-3, 3)))
+        goal = (float(rng.uniform(-10, 10)), float(rng.uniform(-10, 10)), float(rng.uniform(-3, 3)))
+        words = reeds_shepp_words(start, goal, radius)
+        assert words, "Reeds-Shepp always has a solution"
+        for w in words:
+            end = primitives_end(start, w)
+            assert math.hypot(end[0] - goal[0], end[1] - goal[1]) < 1e-3
+            assert abs(wrap_angle(end[2] - goal[2])) < 1e-3
+            assert all(abs(p.curvature) <= 1 / radius + 1e-12 and p.direction in (1, -1) for p in w)
+        shortest = min(sum(p.length for p in w) for w in words)
+        ref = rsplan.path(start, goal, radius, 0.0, 0.1, length_tolerance=0.0)
+        assert shortest == pytest.approx(ref.total_length, abs=1e-6)
+
+
+def _scene_polygons(scene) -> list:
+    return [shapely.Polygon(box_corners(b)) for b in scene.boxes]
+
+
+def test_clearance_map_never_overstates() -> None:
+    env = _env("perpendicular")
+    env.reset(seed=3)
+    scene = env.unwrapped.scene
+    cmap = ClearanceMap(scene)
+    polys = shapely.union_all(_scene_polygons(scene))
+    rng = np.random.default_rng(1)
+    x0, y0, x1, y1 = scene.bounds
+    pts = np.stack([rng.uniform(x0 + 0.5, x1 - 0.5, 400), rng.uniform(y0 + 0.5, y1 - 0.5, 400)], axis=1)
+    est = cmap.clearance(pts)
+    for (px, py), e in zip(pts, est, strict=True):
+        true = min(polys.distance(shapely.Point(px, py)), px - x0, x1 - px, py - y0, y1 - py)
+        assert e <= true + 1e-6
+        assert e >= true - 0.1  # and is not uselessly pessimistic
+
+
+def test_footprint_template_covers_outline() -> None:
+    tpl = footprint_template(PARAMS, spacing=0.2)
+    rear = -(PARAMS.length / 2 - PARAMS.rear_axle_offset)
+    assert tpl[:, 0].min() == pytest.approx(rear)
+    assert tpl[:, 0].max() == pytest.approx(rear + PARAMS.length)
+    assert np.abs(tpl[:, 1]).max() == pytest.approx(PARAMS.width / 2)
+
+
+# ---------------------------------------------------------------------------------------------- planner
+@pytest.mark.parametrize("scenario,seeds", [("perpendicular", (0, 7, 34)), ("parallel", (0, 23, 55))])
+def test_planned_path_is_feasible(scenario: str, seeds: tuple[int, ...]) -> None:
+    """The plan ends at the goal, respects the turning radius and keeps its margin from every box
+    (checked with exact polygons, independently of the planner's grid)."""
+    env = _env(scenario, max_pedestrians=0)
+    for seed in seeds:
+        env.reset(seed=seed)
+        u = env.unwrapped
+        expert = ParkingExpert()
+        expert.reset(env)
+        plan = expert.last_plan
+        assert plan is not None and plan.path is not None, f"{scenario} seed {seed}: no plan"
+        path = plan.path
+        # Starts at the car, ends at the slot centre with the goal heading.
+        start = centre_to_rear(u.ego.x, u.ego.y, u.ego.yaw, PARAMS.rear_axle_offset)
+        assert (path.x[0], path.y[0]) == pytest.approx(start[:2], abs=1e-9)
+        cx, cy, cyaw = rear_to_centre(*path.end_pose, PARAMS.rear_axle_offset)
+        t = u.scene.target
+        assert math.hypot(cx - t.x, cy - t.y) < 1e-3
+        assert abs(wrap_angle(cyaw - t.yaw)) < 1e-3
+        # Turning radius: never tighter than the planning radius, which is wider than the car's.
+        radius = expert.planner_configs[0].turn_radius
+        assert radius > PARAMS.min_turning_radius
+        assert np.abs(path.curvature).max() <= 1.0 / radius + 1e-9
+        # Reverse-in for perpendicular slots: the last gear segment is driven backwards into the slot.
+        if scenario == "perpendicular":
+            a, b = gear_segments(path)[-1]
+            assert path.direction[a] == -1
+        # Collision-free with margin, exact geometry.
+        margin = min(pc.margin for pc in expert.planner_configs) - 0.01
+        obstacles = shapely.union_all(_scene_polygons(u.scene))
+        x0, y0, x1, y1 = u.scene.bounds
+        for k in range(0, len(path.x), 2):
+            c = rear_to_centre(path.x[k], path.y[k], path.yaw[k], PARAMS.rear_axle_offset)
+            car = shapely.Polygon(footprint(*c, PARAMS.length, PARAMS.width))
+            assert car.distance(obstacles) > margin, f"{scenario} seed {seed}: sample {k} too close"
+            bx0, by0, bx1, by1 = car.bounds
+            assert x0 < bx0 and bx1 < x1 and y0 < by0 and by1 < y1
+
+
+# ---------------------------------------------------------------------------------------------- tracker
+def test_speed_profile_stops_at_the_end_and_slows_at_curvature_jumps() -> None:
+    from gym_parking.expert.controller import TrackerConfig
+
+    cfg = TrackerConfig()
+    prims = [Primitive(0.0, -1, 4.0), Primitive(0.21, -1, 4.0), Primitive(-0.21, -1, 4.0)]
+    sp = sample_primitives((0.0, 0.0, 0.0), prims)
+    v = speed_profile(sp.s, sp.curvature, cfg.speed_reverse, PARAMS, cfg)
+    assert v[-1] == 0.0 and v.max() <= cfg.speed_reverse
+    jump = int(np.searchsorted(sp.s, 8.0))  # the full-lock reversal
+    assert v[jump] < 0.7 < v[int(np.searchsorted(sp.s, 2.0))]
+    # The profile never asks for more braking than its deceleration (until the creep floor).
+    ds = np.diff(sp.s)
+    assert np.all(np.diff(v**2) >= -2 * cfg.decel * ds - 1e-6)
+
+
+def test_ego_pose_from_observation_is_exact() -> None:
+    env = _env("parallel", max_pedestrians=0)
+    obs, _ = env.reset(seed=5)
+    for _ in range(15):
+        obs, *_ = env.step(np.array([0.5, 0.3, 0.0], dtype=np.float32))
+    u = env.unwrapped
+    t = u.scene.target
+    x, y, yaw = ego_pose_from_obs(obs, t.x, t.y, t.yaw)
+    assert (x, y) == pytest.approx((u.ego.x, u.ego.y), abs=1e-4)
+    assert abs(wrap_angle(yaw - u.ego.yaw)) < 1e-5
+
+
+# ---------------------------------------------------------------------------------------------- yielding
+def _obs_peds(rows: list[tuple[np.ndarray, np.ndarray] | None], history: int = 10) -> np.ndarray:
+    """Ego-frame pedestrian observation (ego at the origin, heading +x): (position, velocity) per pedestrian,
+    a constant-velocity history behind it."""
+    out = np.zeros((len(rows), history, 7), dtype=np.float32)
+    for k, row in enumerate(rows):
+        if row is None:
+            continue
+        pos, vel = row
+        for h in range(history):
+            out[k, h, 0:2] = pos - vel * 0.1 * (history - 1 - h)
+            out[k, h, 2:4] = vel
+            out[k, h, 6] = 1.0
+    return out
+
+
+def test_guard_predicts_conflicts_in_space_and_time() -> None:
+    guard = PedestrianGuard(PARAMS)
+    # The car (rear axle at the origin, heading +x) drives 6 m straight ahead at 1.5 m/s.
+    xs = np.arange(0.0, 6.01, 0.25)
+    swept = np.stack([xs, np.zeros_like(xs), np.zeros_like(xs)], axis=1)
+    times = xs / 1.5
+    ego = (PARAMS.rear_axle_offset, 0.0, 0.0)  # body centre of that rear-axle pose
+    front = 3.8  # rear axle to front bumper
+
+    def hazard(*rows):
+        return guard.hazard(_obs_peds(list(rows)), ego, swept, times)
+
+    assert not hazard(None)
+    assert hazard((np.array([front + 2.0, 0.0]), np.zeros(2)))  # standing in the path
+    assert not hazard((np.array([front + 2.0, 4.0]), np.zeros(2)))  # standing well beside it
+    # Walking into the path so as to meet the car there.
+    assert hazard((np.array([front + 1.5, 3.0]), np.array([0.0, -1.2])))
+    # Walking along beside the car, away from its path.
+    assert not hazard((np.array([front + 1.0, 3.0]), np.array([0.0, 1.2])))
+    # Crossing far ahead long before the car gets there (it has left the path 2 s before the car arrives).
+    assert not hazard((np.array([9.5, -0.3]), np.array([0.0, -1.5])))
+    # A pedestrian that has just stopped next to the path counts with the velocity it walked at.
+    obs = _obs_peds([(np.array([front + 1.0, 1.6]), np.array([0.0, -1.0]))])
+    obs[0, -1, 2:4] = 0.0
+    assert guard.hazard(obs, ego, swept, times)
+
+
+def _yield_episode(scenario: str, seed: int, ped_speed: float):
+    """Put one pedestrian that walks into the expert's path and stands there for 3 s."""
+    env = _env(scenario, max_pedestrians=1)
+    obs, _ = env.reset(seed=seed)
+    u = env.unwrapped
+    expert = ParkingExpert(snap=True)
+    expert.reset(env)
+    path = expert.tracker.path
+    # A point on the path 5 m ahead (rear-axle path -> car body centre), crossed at right angles.
+    k = int(np.searchsorted(path.s, 5.0))
+    cx, cy, cyaw = rear_to_centre(path.x[k], path.y[k], path.yaw[k], PARAMS.rear_axle_offset)
+    normal = np.array([-math.sin(cyaw), math.cos(cyaw)])
+    centre = np.array([cx, cy])
+    ped = Pedestrian(
+        behaviour="pause",
+        start=centre + 3.0 * normal,
+        end=centre - 3.0 * normal,
+        speed=ped_speed,
+        start_time=0.0,
+        pause_at=0.5,
+        pause_duration=3.0,
+    )
+    u.pedestrians = [ped]
+    log = []
+    while True:
+        action = expert.act(obs)
+        obs, _, terminated, truncated, info = env.step(action)
+        car = shapely.Polygon(footprint(u.ego.x, u.ego.y, u.ego.yaw, PARAMS.length, PARAMS.width))
+        gap = car.distance(shapely.Point(*ped.position)) - PEDESTRIAN_RADIUS if ped.active else np.inf
+        log.append((u.time, u.ego.speed, gap, ped.paused, ped.active))
+        if terminated or truncated:
+            return info, log, expert
+
+
+@pytest.mark.parametrize("scenario,seed", [("perpendicular", 2), ("parallel", 4)])
+def test_expert_yields_to_a_pedestrian_in_its_path_then_resumes(scenario: str, seed: int) -> None:
+    info, log, expert = _yield_episode(scenario, seed, ped_speed=1.0)
+    t, v, gap, paused, active = (np.array(c, dtype=float) for c in zip(*log, strict=True))
+    assert not info["is_collision"], info
+    assert info["is_success"], info
+    # It stood still while the pedestrian stood in its path ...
+    standing_in_path = (paused > 0) & (paused < 3.0) & (active > 0)
+    assert standing_in_path.any()
+    assert np.all(np.abs(v[standing_in_path]) < 0.1)
+    assert expert.holds > 0
+    # ... kept a clear gap all along ...
+    assert gap.min() > 0.2
+    # ... and drove on once the pedestrian had gone.
+    after = t > t[standing_in_path].max()
+    assert np.abs(v[after]).max() > 0.5
+
+
+# ---------------------------------------------------------------------------------------------- closed loop
+@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
+def test_expert_sweep_with_pedestrians(scenario: str) -> None:
+    """A small seed sweep with pedestrians and snapped controls: every episode parks, none collides."""
+    records = run_expert_episodes(scenario, episodes=8, seed=0, max_pedestrians=4, snap=True)
+    s = summarize(records)
+    assert s["collision_rate"] == 0.0, s["failures"]
+    assert s["success_rate"] == 100.0, s["failures"]
+    assert s["within_target"] == 100.0, s["imprecise"]
+    assert s["step_ms_mean"] < 2.0
+    assert s["plan_ms_mean"] < 1000.0
+
+
+def test_expert_actions_are_snapped_to_the_bins() -> None:
+    env = _env("perpendicular", max_pedestrians=0)
+    obs, _ = env.reset(seed=1)
+    expert = ParkingExpert(snap=True)
+    expert.reset(env)
+    tb, st, rv = (np.asarray(v) for v in DEFAULT_ACTION_BINS.axis_values())
+    for _ in range(60):
+        a = expert.act(obs)
+        assert a.shape == (3,) and a.dtype == np.float32
+        assert np.min(np.abs(tb - a[0])) < 1e-6 and np.min(np.abs(st - a[1])) < 1e-6 and a[2] in rv
+        obs, *_ = env.step(a)
+
+
+def test_cli_prints_the_figures(capsys) -> None:
+    assert cli_main(["--scenario", "both", "--episodes", "2", "--seed", "10", "--max-pedestrians", "0"]) == 0
+    out = capsys.readouterr().out
+    for key in (
+        "perpendicular",
+        "parallel",
+        "SR",
+        "CR",
+        "PE",
+        "OE",
+        "within 0.5 m",
+        "parking time",
+        "planning",
+    ):
+        assert key in out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
+def test_expert_large_sweep(scenario: str) -> None:
+    records = run_expert_episodes(scenario, episodes=100, seed=1000, max_pedestrians=0, snap=True)
+    s = summarize(records)
+    assert s["success_rate"] >= 99.0 and s["collision_rate"] == 0.0, s["failures"]
+    assert s["within_target"] >= 95.0, s["imprecise"]
