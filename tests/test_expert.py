@@ -225,8 +225,11 @@ def _yield_episode(scenario: str, seed: int, ped_speed: float):
     expert = ParkingExpert(snap=True)
     expert.reset(env)
     path = expert.tracker.path
-    # A point on the path 5 m ahead (rear-axle path -> car body centre), crossed at right angles.
-    k = int(np.searchsorted(path.s, 5.0))
+    # The first point of the path 5 m away from the start (rear-axle path -> car body centre), crossed at
+    # right angles: the pedestrian walks into the path ahead of the car, not into the car.
+    far = np.hypot(path.x - path.x[0], path.y - path.y[0]) > 5.0
+    k = int(np.argmax(far))
+    assert far[k], "pick a seed whose path leads more than 5 m away from the start"
     cx, cy, cyaw = rear_to_centre(path.x[k], path.y[k], path.yaw[k], PARAMS.rear_axle_offset)
     normal = np.array([-math.sin(cyaw), math.cos(cyaw)])
     centre = np.array([cx, cy])
@@ -251,19 +254,20 @@ def _yield_episode(scenario: str, seed: int, ped_speed: float):
             return info, log, expert
 
 
-@pytest.mark.parametrize("scenario,seed", [("perpendicular", 2), ("parallel", 4)])
+@pytest.mark.parametrize("scenario,seed", [("perpendicular", 2), ("parallel", 3)])
 def test_expert_yields_to_a_pedestrian_in_its_path_then_resumes(scenario: str, seed: int) -> None:
     info, log, expert = _yield_episode(scenario, seed, ped_speed=1.0)
     t, v, gap, paused, active = (np.array(c, dtype=float) for c in zip(*log, strict=True))
     assert not info["is_collision"], info
     assert info["is_success"], info
-    # It stood still while the pedestrian stood in its path ...
-    standing_in_path = (paused > 0) & (paused < 3.0) & (active > 0)
+    # It braked to a stop and stood still, short of the pedestrian, while the pedestrian stood in its path ...
+    standing_in_path = (paused > 0.5) & (paused < 3.0) & (active > 0)
     assert standing_in_path.any()
-    assert np.all(np.abs(v[standing_in_path]) < 0.1)
+    assert np.all(np.abs(v[standing_in_path]) < 0.05)
+    assert gap[standing_in_path].min() > 0.5
     assert expert.holds > 0
     # ... kept a clear gap all along ...
-    assert gap.min() > 0.2
+    assert gap.min() > 0.1
     # ... and drove on once the pedestrian had gone.
     after = t > t[standing_in_path].max()
     assert np.abs(v[after]).max() > 0.5

@@ -11,8 +11,7 @@ Layout, next to the dataset root ``<root>``::
 A segment becomes complete in one atomic step: its LeRobotDataset is finalized inside ``*.partial``, its episode
 records are written next to it (``parking_segment.json``), and only then is the folder renamed. A half-written
 episode therefore never reaches a merged dataset: LeRobot's parquet writer keeps its file footer until
-``finalize()``, so a segment cut short cannot be reopened and is recorded again from its slots' seeds (the result
-is the same, the episodes are deterministic).
+``finalize()``, so a segment cut short cannot be reopened and is recorded again from its slots' seeds.
 """
 
 from __future__ import annotations

@@ -146,15 +146,6 @@ class PathTracker:
             self.v_ref[a : b + 1] = np.maximum(self.v_ref[a : b + 1], prof)
 
     # ------------------------------------------------------------------ queries
-    @property
-    def direction(self) -> int:
-        a, _ = self.segments[min(self.seg, len(self.segments) - 1)]
-        return int(self.path.direction[a])
-
-    def remaining_in_segment(self) -> float:
-        _, b = self.segments[min(self.seg, len(self.segments) - 1)]
-        return float(self.path.s[b] - self.path.s[self.idx])
-
     def lookahead_indices(self, distance: float) -> np.ndarray:
         """Sample indices from the current one to ``distance`` metres ahead along the path (across cusps)."""
         s = self.path.s

@@ -17,7 +17,7 @@ import cv2
 import numpy as np
 
 from ..layout import Box, Scene
-from ..vehicle import VehicleParams, wrap_angle
+from ..vehicle import VehicleParams
 
 
 @dataclass(frozen=True)
@@ -327,8 +327,3 @@ def box_sdf(
     outside = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
     inside = np.minimum(np.maximum(qx, qy), 0.0)
     return outside + inside
-
-
-def angle_diff(a: float | np.ndarray, b: float | np.ndarray) -> float | np.ndarray:
-    """Wrapped a - b in [-pi, pi)."""
-    return wrap_angle(np.asarray(a) - np.asarray(b))

@@ -440,8 +440,3 @@ class Planner:
 def reverse_primitives(prims: list[Primitive]) -> list[Primitive]:
     """The same path driven backwards: pieces in reverse order, each in the opposite gear (same curvature)."""
     return [Primitive(p.curvature, -p.direction, p.length) for p in reversed(prims)]
-
-
-def path_respects_radius(prims: list[Primitive], min_radius: float) -> bool:
-    """Whether every primitive's curvature is within ``1 / min_radius``."""
-    return all(abs(p.curvature) <= 1.0 / min_radius + 1e-9 for p in prims)
