@@ -69,10 +69,16 @@ def main() -> None:
     t0 = time.perf_counter()
     r = SceneRenderer(scene, image_size=(args.size, args.size))
     init_ms = 1e3 * (time.perf_counter() - t0)
+    # A later episode of the same layout reuses the cached camera constants and painted lines (an env reset).
+    again = make_scene(LayoutOptions(scenario=args.scenario, occupancy=(0.68, 0.68)), rng)
+    t0 = time.perf_counter()
+    SceneRenderer(again, image_size=(args.size, args.size))
+    reinit_ms = 1e3 * (time.perf_counter() - t0)
     cars = sum(b.kind == KIND_VEHICLE for b in scene.boxes)
     print(
         f"scene={args.scenario} parked_cars={cars} boxes={len(scene.boxes)} pedestrians=4 "
-        f"cameras={len(r.rig)}x{args.size}x{args.size} cv_threads={cv2.getNumThreads()} init_ms={init_ms:.1f}"
+        f"cameras={len(r.rig)}x{args.size}x{args.size} cv_threads={cv2.getNumThreads()}\n"
+        f"SceneRenderer(): first {init_ms:.1f} ms, next scene of the same layout {reinit_ms:.1f} ms"
     )
     cases = list(zip(poses, peds, strict=True))
     report(

@@ -89,7 +89,7 @@ class ParkformerConfig(PreTrainedConfig):
     bev_y_max: float = 10.0
     bev_resolution: float = 0.3125
     """BEV grid (BevSpec convention). Paper: [-10, 10] m at 0.1 m (200 x 200); CPU default 64 x 64."""
-    bev_channels: list[int] = field(default_factory=lambda: [48, 96])
+    bev_channels: list[int] = field(default_factory=lambda: [32, 64])
     """BEV CNN stage widths, each stage a stride-2 conv + residual block."""
     token_grid: int = 16
     """BEV tokens form a token_grid x token_grid grid (16 x 16 = 256 tokens, as in E2E Parking); the goal

@@ -156,7 +156,9 @@ def test_speed_profile_stops_at_the_end_and_slows_at_curvature_jumps() -> None:
     v = speed_profile(sp.s, sp.curvature, cfg.speed_reverse, PARAMS, cfg)
     assert v[-1] == 0.0 and v.max() <= cfg.speed_reverse
     jump = int(np.searchsorted(sp.s, 8.0))  # the full-lock reversal
-    assert v[jump] < 0.7 < v[int(np.searchsorted(sp.s, 2.0))]
+    swing = 2 * math.atan(PARAMS.wheelbase * 0.21) / PARAMS.max_steer_rate  # seconds the wheel needs
+    cap = max(cfg.creep_speed, cfg.transition_distance / swing)
+    assert v[jump] <= cap + 1e-9 < v[int(np.searchsorted(sp.s, 2.0))]
     # The profile never asks for more braking than its deceleration (until the creep floor).
     ds = np.diff(sp.s)
     assert np.all(np.diff(v**2) >= -2 * cfg.decel * ds - 1e-6)

@@ -436,7 +436,7 @@ class SceneRenderer:
     def __init__(
         self,
         scene: Scene,
-        image_size: tuple[int, int] = (128, 128),
+        image_size: tuple[int, int] | int = (128, 128),
         rig: tuple[CameraSpec, ...] = DEFAULT_RIG,
         bev: BevSpec | None = None,
         ego_params: VehicleParams = _DEFAULT_EGO,
@@ -447,7 +447,7 @@ class SceneRenderer:
         """
         Args:
             scene: the static world.
-            image_size: (height, width) of every camera image, pixels.
+            image_size: (height, width) of every camera image, pixels (an int means a square image).
             rig: the cameras, in output order.
             bev: grid of ``render_bev``; ``BevSpec()`` by default.
             ego_params: the ego's size (BEV ego footprint and top view).
@@ -455,6 +455,8 @@ class SceneRenderer:
             ground_resolution: metres per pixel of the ground texture.
         """
         self.scene = scene
+        if isinstance(image_size, int):  # a square image
+            image_size = (image_size, image_size)
         self.height, self.width = int(image_size[0]), int(image_size[1])
         self.rig = tuple(rig)
         self.camera_names = tuple(c.name for c in self.rig)
@@ -741,20 +743,29 @@ class SceneRenderer:
         ``clip`` (F,) faces crossing the near plane, ``fidx`` (F,) their face indices, ``q`` (V, C, K) the frame's
         per-vertex quantities (camera-frame x, y, z first). ``ids`` (if given) receives 1 + the position in the list.
         """
-        fill = cv2.fillConvexPoly
-        line8 = cv2.LINE_8
-        fx, fy = self._focal[ci]
-        cx, cy = self._centre[ci]
-        for i, (poly, col, needs_clip) in enumerate(zip(polys, colours.tolist(), clip.tolist(), strict=True)):
-            if needs_clip:
+        # Faces crossing the near plane (few) are clipped and re-projected first; a clipped-away face becomes None.
+        todo: list[np.ndarray | None] = list(polys)
+        if clip.any():
+            fx, fy = self._focal[ci]
+            cx, cy = self._centre[ci]
+            for i in np.flatnonzero(clip).tolist():
                 cq = clip_polygon_near(q[self._faces[fidx[i]], ci, :3])
                 if len(cq) < 3:
+                    todo[i] = None
                     continue
                 uv = np.stack([cq[:, 0] / cq[:, 2] * fx + cx, cq[:, 1] / cq[:, 2] * fy + cy], axis=1)
-                poly = np.rint(uv * _ONE).astype(np.int32)
-            fill(img, poly, col, line8, _SHIFT)
-            if ids is not None:
-                fill(ids, poly, i + 1, line8, _SHIFT)
+                todo[i] = np.rint(uv * _ONE).astype(np.int32)
+        fill = cv2.fillConvexPoly
+        line8 = cv2.LINE_8
+        if ids is None:
+            for poly, col in zip(todo, colours.tolist(), strict=True):
+                if poly is not None:
+                    fill(img, poly, col, line8, _SHIFT)
+        else:
+            for i, (poly, col) in enumerate(zip(todo, colours.tolist(), strict=True)):
+                if poly is not None:
+                    fill(img, poly, col, line8, _SHIFT)
+                    fill(ids, poly, i + 1, line8, _SHIFT)
 
     def _depth_image(
         self,
@@ -798,7 +809,8 @@ class SceneRenderer:
             uint8 (len(BEV_CLASSES), rows, cols) binary masks (0/1) in the ``BevSpec`` convention (row index grows
             with ego x, column with ego y): ego footprint, parked vehicles, pedestrian discs of
             ``PEDESTRIAN_RADIUS``, the target slot rectangle, obstacles (walls, kerbs, planters). A cell is set
-            when the shape covers its centre or passes within about half a cell of it (OpenCV's inclusive filler).
+            when the shape covers its centre, to within a cell on the boundary (shapes are shrunk before filling to
+            cancel OpenCV's inclusive overdraw, so areas are unbiased).
         """
         x, y, yaw = float(ego_pose[0]), float(ego_pose[1]), float(ego_pose[2])
         c, s = math.cos(yaw), math.sin(yaw)

@@ -31,9 +31,11 @@ from .geometry import SampledPath, box_sdf
 class TrackerConfig:
     """Gains and limits of the tracker (SI units)."""
 
-    speed_forward: float = 2.8
-    speed_reverse: float = 1.9
-    decel: float = 1.8
+    speed_forward: float = 3.0
+    """Cruise speed in forward gear, m/s (the car's cap)."""
+    speed_reverse: float = 2.0
+    """Cruise speed in reverse, m/s (the car's cap)."""
+    decel: float = 2.2
     """Planned deceleration towards stops, m/s^2 (the car can do 5)."""
     creep_speed: float = 0.3
     """Slowest speed of the profile before a stop, m/s."""
@@ -50,11 +52,11 @@ class TrackerConfig:
     """... making it decay over about this distance, m."""
     steer_lookahead_time: float = 0.2
     """Curvature feed-forward is read this far ahead (times the speed), s: the wheel lags the command."""
-    transition_distance: float = 0.4
+    transition_distance: float = 0.5
     """Where the path's curvature jumps, slow down so the wheel turns within about this distance, m."""
     align_tolerance: float = math.radians(1.5)
     """At a segment start, turn the wheel to within this of its target before moving, rad."""
-    max_align_time: float = 0.5
+    max_align_time: float = 0.6
     """... but inside the success box wait at most this long (a 1 s standstill there ends the episode), s."""
     deviation_limit: float = 0.35
     """Lateral error that aborts the segment for a re-plan, m."""

@@ -41,19 +41,19 @@ def _attempts(coarse: PlannerConfig, first: str, second: str) -> tuple[PlannerCo
     """Planner attempts, tried in order until one finds a path.
 
     A coarse search (1 m arcs, half-metre cells) is fast; a fine one (half-metre arcs, quarter-metre cells) finds
-    the forward/back wiggles a parallel slot next to a planter needs, which coarse cells merge away; the last
-    attempt allows the car closer to obstacles (tight spots after a drift). Growing the tree from the start or
-    from the goal suits different cases (measured: from the start for perpendicular slots, from the goal for
-    parallel ones), so both are tried.
+    the forward/back wiggles a parallel slot next to a planter needs, which coarse cells merge away; the later
+    attempts allow the car closer to obstacles (tight spots, or a re-plan after a drift). Growing the tree from
+    the start or from the goal suits different cases (measured: from the start for perpendicular slots, from the
+    goal for parallel ones), so both are tried.
     """
     fine = replace(coarse, step_length=0.5, xy_resolution=0.25, max_expansions=1500)
-    relaxed = replace(fine, margin=max(0.08, coarse.margin - 0.07), max_expansions=2500, search="both")
     return (
         replace(coarse, search=first),
         replace(coarse, search=second),
         replace(fine, search=first),
+        replace(fine, search=first, margin=coarse.margin - 0.04),
         replace(fine, search=second),
-        relaxed,
+        replace(fine, margin=max(0.08, coarse.margin - 0.07), max_expansions=2500, search="both"),
     )
 
 
@@ -77,6 +77,8 @@ class ExpertConfig:
     """Final straight reversed into a perpendicular slot (reverse-in parking), m."""
     parallel_runways: tuple[float, ...] = (1.5, 0.8, 0.0)
     """Final straight into a parallel slot: forward after reversing in deeper, or none, m."""
+    runway_bonus: float = 1.0
+    """Cost credit per metre of final runway (a straight finish settles the heading)."""
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
     yielding: YieldConfig = field(default_factory=YieldConfig)
     region_margin: float = 9.0
@@ -151,7 +153,9 @@ class ParkingExpert:
         else:
             goal_yaw, self.planner_configs, runways = t.yaw, cfg.parallel, cfg.parallel_runways
         self.goal_centre = (t.x, t.y, goal_yaw)
-        self.goal = GoalSpec(centre_to_rear(t.x, t.y, goal_yaw, self.params.rear_axle_offset), runways)
+        self.goal = GoalSpec(
+            centre_to_rear(t.x, t.y, goal_yaw, self.params.rear_axle_offset), runways, cfg.runway_bonus
+        )
         e = u.ego
         m = cfg.region_margin
         region = (min(e.x, t.x) - m, min(e.y, t.y) - m, max(e.x, t.x) + m, max(e.y, t.y) + m)

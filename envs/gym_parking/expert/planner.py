@@ -7,11 +7,16 @@ Why this design:
   clears the obstacles. We convert its segments to our ``Primitive`` (curvature from ``type``, gear from
   ``direction``, ``abs(length)``: the sign of ``Segment.length`` is not the gear) and check that they reach the goal.
 - Reeds-Shepp alone only finds paths whose shape happens to miss the parked cars. The hybrid A* (continuous
-  poses, discretised into cells for duplicate detection, arcs at five curvatures in both gears) grows a tree from
-  the start and tries a Reeds-Shepp shot to the goal from every node it pops, so it finds multi-move manoeuvres
-  (3-point turns, forward/back adjustments in a parallel slot) only where they are needed.
-- Every path ends with a straight "runway" into the goal, driven in the final gear: the tracker needs a straight
-  stretch to settle heading and lateral errors below the 0.5 deg / 0.5 m targets.
+  poses, discretised into cells for duplicate detection, arcs at five curvatures in both gears) grows a tree and
+  tries a Reeds-Shepp shot from the nodes it pops, so it finds multi-move manoeuvres (3-point turns,
+  forward/back wiggles in a parallel slot) only where they are needed. The tree grows from the start, or from the
+  goal (planning the way out of the slot, then reversing it: the tight part of a parallel manoeuvre is next to
+  the slot, where a tree rooted there branches most). A shortcut pass then replaces weaving tree arcs by one word
+  where that is cheaper.
+- Paths end with a straight "runway" into the goal where there is room, driven in the final gear: the tracker
+  needs a straight stretch to settle the heading below the 0.5 deg target.
+- Collision checks run against a distance field of the static boxes (``ClearanceMap``) with a margin; budgets are
+  counted in expansions so that an episode plans the same path however busy the machine is.
 
 All poses here are REAR-AXLE poses (see ``geometry``).
 """
@@ -88,9 +93,11 @@ class PlannerConfig:
     xy_resolution: float = 0.5
     yaw_resolution: float = math.radians(7.5)
     heuristic_weight: float = 1.6
+    """Weighted A*: f = g + w h (greedier, much faster; the shortcut pass recovers most of the lost quality)."""
     max_expansions: int = 4000
+    """Search budget in node expansions (deterministic)."""
     time_limit: float = 1.5
-    """Search budget, s (the search stops early once a solution exists and is not improving)."""
+    """Safety net on the search's wall time, s."""
     extra_expansions: int = 8
     """Expansions after the first solution, looking for a cheaper one."""
     shot_distance: float = 25.0
@@ -99,9 +106,9 @@ class PlannerConfig:
     """Shots from each of the first expansions, then from every ``shot_every``-th (a shot costs ~10 expansions)."""
     shot_every: int = 3
     check_step: float = 0.2
+    """Sampling step of collision checks along a path, m."""
     search: str = "both"
     """``reverse`` (grow the tree from the goal), ``forward`` (from the start) or ``both`` (reverse, then forward)."""
-    """Sampling step of collision checks along a path."""
 
 
 @dataclass(frozen=True)
