@@ -8,7 +8,6 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import rsplan
-import shapely
 
 import gym_parking  # noqa: F401  (registers the env ids)
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
@@ -20,6 +19,7 @@ from gym_parking.expert.geometry import (
     ClearanceMap,
     Primitive,
     box_corners,
+    box_sdf,
     centre_to_rear,
     footprint_template,
     primitives_end,
@@ -77,8 +77,40 @@ def test_reeds_shepp_words_reach_goal_and_match_rsplan_shortest() -> None:
         assert shortest == pytest.approx(ref.total_length, abs=1e-6)
 
 
-def _scene_polygons(scene) -> list:
-    return [shapely.Polygon(box_corners(b)) for b in scene.boxes]
+def _point_box_distance(pts: np.ndarray, box) -> np.ndarray:
+    """Exact distance from points (M, 2) to a scene box (0 inside)."""
+    dx, dy = pts[:, 0] - box.x, pts[:, 1] - box.y
+    c, s = math.cos(box.yaw), math.sin(box.yaw)
+    qx = np.abs(c * dx + s * dy) - box.length / 2
+    qy = np.abs(-s * dx + c * dy) - box.width / 2
+    return np.hypot(np.maximum(qx, 0), np.maximum(qy, 0))
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from points p (M, 2) to the segment a-b."""
+    ab = b - a
+    t = np.clip(((p - a) @ ab) / (ab @ ab), 0.0, 1.0)
+    return np.linalg.norm(p - (a + t[:, None] * ab), axis=1)
+
+
+def _convex_distance(pa: np.ndarray, pb: np.ndarray) -> float:
+    """Exact distance between two convex polygons (corners in order), 0 if they overlap."""
+    for poly, other in ((pa, pb), (pb, pa)):  # separating axis test on both polygons' edge normals
+        for i in range(len(poly)):
+            e = poly[(i + 1) % len(poly)] - poly[i]
+            n = np.array([-e[1], e[0]])
+            if (poly @ n).max() < (other @ n).min() or (other @ n).max() < (poly @ n).min():
+                break
+        else:
+            continue
+        break
+    else:
+        return 0.0
+    d = np.inf
+    for poly, other in ((pa, pb), (pb, pa)):
+        for i in range(len(other)):
+            d = min(d, float(_segment_distance(poly, other[i], other[(i + 1) % len(other)]).min()))
+    return d
 
 
 def test_clearance_map_never_overstates() -> None:
@@ -86,15 +118,14 @@ def test_clearance_map_never_overstates() -> None:
     env.reset(seed=3)
     scene = env.unwrapped.scene
     cmap = ClearanceMap(scene)
-    polys = shapely.union_all(_scene_polygons(scene))
     rng = np.random.default_rng(1)
     x0, y0, x1, y1 = scene.bounds
-    pts = np.stack([rng.uniform(x0 + 0.5, x1 - 0.5, 400), rng.uniform(y0 + 0.5, y1 - 0.5, 400)], axis=1)
+    pts = np.stack([rng.uniform(x0 + 0.5, x1 - 0.5, 2000), rng.uniform(y0 + 0.5, y1 - 0.5, 2000)], axis=1)
+    true = np.min([_point_box_distance(pts, b) for b in scene.boxes], axis=0)
+    true = np.minimum.reduce([true, pts[:, 0] - x0, x1 - pts[:, 0], pts[:, 1] - y0, y1 - pts[:, 1]])
     est = cmap.clearance(pts)
-    for (px, py), e in zip(pts, est, strict=True):
-        true = min(polys.distance(shapely.Point(px, py)), px - x0, x1 - px, py - y0, y1 - py)
-        assert e <= true + 1e-6
-        assert e >= true - 0.1  # and is not uselessly pessimistic
+    assert np.all(est <= true + 1e-6)
+    assert np.all(est >= true - 0.1)  # and it is not uselessly pessimistic
 
 
 def test_footprint_template_covers_outline() -> None:
@@ -109,7 +140,7 @@ def test_footprint_template_covers_outline() -> None:
 @pytest.mark.parametrize("scenario,seeds", [("perpendicular", (0, 7, 34)), ("parallel", (0, 23, 55))])
 def test_planned_path_is_feasible(scenario: str, seeds: tuple[int, ...]) -> None:
     """The plan ends at the goal, respects the turning radius and keeps its margin from every box
-    (checked with exact polygons, independently of the planner's grid)."""
+    (checked with exact rectangle distances, independently of the planner's grid and checker)."""
     env = _env(scenario, max_pedestrians=0)
     for seed in seeds:
         env.reset(seed=seed)
@@ -136,14 +167,24 @@ def test_planned_path_is_feasible(scenario: str, seeds: tuple[int, ...]) -> None
             assert path.direction[a] == -1
         # Collision-free with margin, exact geometry.
         margin = min(pc.margin for pc in expert.planner_configs) - 0.01
-        obstacles = shapely.union_all(_scene_polygons(u.scene))
+        boxes = [
+            (box_corners(b), np.array([b.x, b.y]), math.hypot(b.length, b.width) / 2) for b in u.scene.boxes
+        ]
         x0, y0, x1, y1 = u.scene.bounds
         for k in range(0, len(path.x), 2):
             c = rear_to_centre(path.x[k], path.y[k], path.yaw[k], PARAMS.rear_axle_offset)
-            car = shapely.Polygon(footprint(*c, PARAMS.length, PARAMS.width))
-            assert car.distance(obstacles) > margin, f"{scenario} seed {seed}: sample {k} too close"
-            bx0, by0, bx1, by1 = car.bounds
-            assert x0 < bx0 and bx1 < x1 and y0 < by0 and by1 < y1
+            car = footprint(*c, PARAMS.length, PARAMS.width)
+            for corners, centre, reach in boxes:
+                if np.linalg.norm(centre - np.array(c[:2])) > reach + 3.0 + margin:
+                    continue  # too far to matter
+                gap = _convex_distance(car, corners)
+                assert gap > margin, f"{scenario} seed {seed}: sample {k} is {gap:.3f} m from a box"
+            assert (
+                x0 < car[:, 0].min()
+                and car[:, 0].max() < x1
+                and y0 < car[:, 1].min()
+                and car[:, 1].max() < y1
+            )
 
 
 # ---------------------------------------------------------------------------------------------- tracker
@@ -249,8 +290,16 @@ def _yield_episode(scenario: str, seed: int, ped_speed: float):
     while True:
         action = expert.act(obs)
         obs, _, terminated, truncated, info = env.step(action)
-        car = shapely.Polygon(footprint(u.ego.x, u.ego.y, u.ego.yaw, PARAMS.length, PARAMS.width))
-        gap = car.distance(shapely.Point(*ped.position)) - PEDESTRIAN_RADIUS if ped.active else np.inf
+        rear = centre_to_rear(u.ego.x, u.ego.y, u.ego.yaw, PARAMS.rear_axle_offset)
+        half = PARAMS.length / 2
+        d = box_sdf(
+            ped.position[None],
+            np.array([rear]),
+            PARAMS.rear_axle_offset - half,
+            PARAMS.rear_axle_offset + half,
+            PARAMS.width / 2,
+        )
+        gap = float(d[0, 0]) - PEDESTRIAN_RADIUS if ped.active else np.inf
         log.append((u.time, u.ego.speed, gap, ped.paused, ped.active))
         if terminated or truncated:
             return info, log, expert

@@ -869,15 +869,7 @@ class SceneRenderer:
             uint8 (size, size, 3) RGB.
         """
         x, y, yaw = float(ego_pose[0]), float(ego_pose[1]), float(ego_pose[2])
-        bx0, by0, bx1, by1 = self.scene.bounds
-        if window is None:
-            side = max(bx1 - bx0, by1 - by0) + 2.0
-            cx, cy = (bx0 + bx1) / 2.0, (by0 + by1) / 2.0
-        else:
-            side = float(window)
-            cx = _clamp_centre(x, bx0 - 1.0, bx1 + 1.0, side)
-            cy = _clamp_centre(y, by0 - 1.0, by1 + 1.0, side)
-        frame = GroundFrame(cx - side / 2.0, cy + side / 2.0, side / size, size, size)
+        frame = self.top_view_frame((x, y), size, window)
         # Texture pixel -> view pixel, an affine map: view <- world <- texture.
         tex_to_view = frame.world_to_pixel() @ np.linalg.inv(self._ground_from_world)
         if window is None:
@@ -912,6 +904,22 @@ class SceneRenderer:
             cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), 3, aa)
             cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, aa)
         return img
+
+    def top_view_frame(
+        self, ego_xy: tuple[float, float], size: int = 512, window: float | None = 30.0
+    ) -> GroundFrame:
+        """The world -> pixel frame of the top view: a ``window`` m square around the ego kept inside the map
+        (centred where the map is smaller), or the whole map when ``window`` is None. Overlays (paths, predicted
+        trajectories) drawn with this frame line up with ``render_top_view``."""
+        bx0, by0, bx1, by1 = self.scene.bounds
+        if window is None:
+            side = max(bx1 - bx0, by1 - by0) + 2.0
+            cx, cy = (bx0 + bx1) / 2.0, (by0 + by1) / 2.0
+        else:
+            side = float(window)
+            cx = _clamp_centre(float(ego_xy[0]), bx0 - 1.0, bx1 + 1.0, side)
+            cy = _clamp_centre(float(ego_xy[1]), by0 - 1.0, by1 + 1.0, side)
+        return GroundFrame(cx - side / 2.0, cy + side / 2.0, side / size, size, size)
 
     def _draw_ego(
         self, img: np.ndarray, frame: GroundFrame, x: float, y: float, yaw: float, steer: float

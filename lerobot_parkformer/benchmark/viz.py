@@ -21,7 +21,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from gym_parking.render import GroundFrame, _clamp_centre
+from gym_parking.render import GroundFrame
 from gym_parking.rig import BEV_CLASSES, CAMERA_NAMES, BevSpec
 from gym_parking.vehicle import FORWARD, REVERSE, VehicleState, step_vehicle
 
@@ -33,11 +33,7 @@ AA = cv2.LINE_AA
 def top_view_frame(env) -> GroundFrame:
     """The ``GroundFrame`` that ``env.render()`` uses for its top view (same window rule as the renderer)."""
     u = env.unwrapped
-    size, side = u.render_size, 30.0
-    bx0, by0, bx1, by1 = u.scene.bounds
-    cx = _clamp_centre(u.ego.x, bx0 - 1.0, bx1 + 1.0, side)
-    cy = _clamp_centre(u.ego.y, by0 - 1.0, by1 + 1.0, side)
-    return GroundFrame(cx - side / 2.0, cy + side / 2.0, side / size, size, size)
+    return u.renderer.top_view_frame((u.ego.x, u.ego.y), u.render_size)
 
 
 def draw_world_path(img: np.ndarray, frame: GroundFrame, xy: np.ndarray, colour, thickness: int = 2) -> None:
