@@ -225,29 +225,53 @@ def test_same_seed_same_episode() -> None:
 
 def test_pedestrian_waits_for_a_stopped_car_then_turns_back() -> None:
     ped = Pedestrian("cross", np.zeros(2), np.array([10.0, 0.0]), 1.0, 0.0, 0.5, 0.0)
-    blocked_at = 3.0
+    car_front = 4.0  # a standing car occupies x >= 4
 
-    def touching(pos: np.ndarray) -> bool:
-        return pos[0] >= blocked_at
+    def gap(pos: np.ndarray) -> float:
+        return car_front - pos[0] - 0.3
 
     t = 0.0
     for _ in range(int(10 / 0.1)):
-        step_pedestrian(ped, t, 0.1, touching, ego_stopped=True)
+        step_pedestrian(ped, t, 0.1, gap, ego_stopped=True)
         t += 0.1
-    assert ped.position[0] < blocked_at  # never walked into the standing car
+    assert gap(ped.position) >= 0.0  # never walked into the standing car
     assert ped.direction < 0 or ped.done  # and turned back after waiting
     # A moving car is not respected.
     ped2 = Pedestrian("cross", np.zeros(2), np.array([10.0, 0.0]), 1.0, 0.0, 0.5, 0.0)
     for k in range(50):
-        step_pedestrian(ped2, k * 0.1, 0.1, touching, ego_stopped=False)
-    assert ped2.position[0] > blocked_at
+        step_pedestrian(ped2, k * 0.1, 0.1, gap, ego_stopped=False)
+    assert ped2.position[0] > car_front
+
+
+def test_pedestrian_next_to_a_standing_car_can_walk_away() -> None:
+    # Already within the standing clearance (the car stopped right beside it): steps away are allowed.
+    ped = Pedestrian("cross", np.array([3.6, 0.0]), np.array([-5.0, 0.0]), 1.0, 0.0, 0.5, 0.0)
+
+    def gap(pos: np.ndarray) -> float:
+        return 4.0 - pos[0] - 0.3
+
+    ped.active = True  # it appeared before the car stopped beside it
+    for k in range(10):
+        step_pedestrian(ped, k * 0.1, 0.1, gap, ego_stopped=True)
+    assert ped.position[0] < 3.0 and ped.waited == 0.0
+
+
+def test_pedestrian_does_not_appear_next_to_the_car() -> None:
+    ped = Pedestrian("cross", np.zeros(2), np.array([10.0, 0.0]), 1.0, 0.0, 0.5, 0.0)
+    near = {"gap": 1.0}
+    for k in range(5):
+        step_pedestrian(ped, k * 0.1, 0.1, lambda p: near["gap"], ego_stopped=False)
+    assert not ped.active  # the car is within SPAWN_CLEARANCE: the walker waits, unseen
+    near["gap"] = 5.0
+    step_pedestrian(ped, 0.6, 0.1, lambda p: near["gap"], ego_stopped=False)
+    assert ped.active
 
 
 def test_pedestrian_observation_frames_and_mask() -> None:
     tracker = PedestrianTracker(max_count=2, history=10, dt=0.1)
     ped = Pedestrian("cross", np.array([5.0, 0.0]), np.array([5.0, 10.0]), 1.0, 0.0, 0.5, 0.0)
     for k in range(10):
-        step_pedestrian(ped, k * 0.1, 0.1, lambda p: False, ego_stopped=False)
+        step_pedestrian(ped, k * 0.1, 0.1, lambda p: 10.0, ego_stopped=False)
         tracker.push([ped])
     # Ego at the origin heading +y: the pedestrian walks straight at it along the ego's +x axis... in ego frame
     # +y world is ego forward (+x), and world +x is ego right (-y).

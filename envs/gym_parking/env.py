@@ -265,14 +265,10 @@ class ParkingEnv(gym.Env):
 
     def _update_pedestrians(self, dt: float) -> None:
         ego_stopped = abs(self.ego.speed) < self.params.standstill_speed
-        world = self.world
-
-        def touching(pos: np.ndarray) -> bool:
-            return world.point_blocked_by_ego(pos, clearance=0.15)
-
+        gap = self.world.pedestrian_gap
         for p in self.pedestrians:
-            step_pedestrian(p, self.time, dt, touching, ego_stopped)
-        world.set_pedestrians(self._ped_positions())
+            step_pedestrian(p, self.time, dt, gap, ego_stopped)
+        self.world.set_pedestrians(self._ped_positions())
 
     def step(self, action: Any):
         if self.scene is None:

@@ -4,7 +4,8 @@ Each pedestrian follows a straight walkway from the scene at its own speed, appe
 leaves the world at the end of its walk. Some stop for a while mid-way. They never steer around the moving ego car, so
 a policy that ignores them hits them. The one courtesy they show: they do not walk into a car that is standing still
 (a person waits in front of a stopped car); after waiting ``max_wait`` seconds they turn back, so a stopped car and a
-waiting pedestrian never lock each other up.
+waiting pedestrian never lock each other up. They do not appear out of nowhere right next to the car either: a
+walker whose start point is within ``SPAWN_CLEARANCE`` of the ego waits there, unseen, until the car has moved on.
 
 ``PedestrianTracker`` keeps the history the observation needs: the last ``H`` positions at the policy rate, from
 which velocity and acceleration are finite differences.
@@ -130,19 +131,28 @@ def spawn_pedestrians(
     return peds
 
 
+SPAWN_CLEARANCE = 2.0
+"""A walker only appears where its disc is at least this far (m) from the ego car, so it is seen before it can
+reach a moving car."""
+STANDING_CLEARANCE = 0.15
+"""A walker keeps this gap (m) to a car that stands still."""
+
+
 def step_pedestrian(
-    ped: Pedestrian, t: float, dt: float, touching: Callable[[np.ndarray], bool], ego_stopped: bool
+    ped: Pedestrian, t: float, dt: float, ego_gap: Callable[[np.ndarray], float], ego_stopped: bool
 ) -> None:
     """Advance one pedestrian by ``dt`` at world time ``t`` (in place).
 
-    ``touching(position)`` says whether a walker at ``position`` would touch the ego car. A walker does not appear
-    on top of the car, and does not walk into it while it stands still (``ego_stopped``): it waits, and turns back
-    after ``max_wait`` seconds. It does walk into a moving car.
+    ``ego_gap(position)`` is the distance (m) from a walker's disc at ``position`` to the ego footprint (negative
+    when they overlap). A walker does not appear within ``SPAWN_CLEARANCE`` of the car, and does not step closer than
+    ``STANDING_CLEARANCE`` to it while it stands still (``ego_stopped``): it waits, and turns back after ``max_wait``
+    seconds. Steps that lead away from a standing car are always allowed, so a walker is never frozen next to it.
+    It does walk into a moving car.
     """
     if ped.done:
         return
     if not ped.active:
-        if t + 1e-9 < ped.start_time or touching(ped.position):
+        if t + 1e-9 < ped.start_time or ego_gap(ped.position) < SPAWN_CLEARANCE:
             return
         ped.active = True
     if ped.behaviour == "pause" and ped.paused < ped.pause_duration and ped.direction > 0:
@@ -150,12 +160,14 @@ def step_pedestrian(
             ped.paused += dt
             return
     new_progress, new_pos = ped.proposed_position(dt)
-    if ego_stopped and touching(new_pos):
-        ped.waited += dt
-        if ped.waited >= ped.max_wait:
-            ped.direction = -ped.direction
-            ped.waited = 0.0
-        return
+    if ego_stopped:
+        gap_new = ego_gap(new_pos)
+        if gap_new < STANDING_CLEARANCE and gap_new < ego_gap(ped.position):
+            ped.waited += dt
+            if ped.waited >= ped.max_wait:
+                ped.direction = -ped.direction
+                ped.waited = 0.0
+            return
     ped.waited = 0.0
     ped.progress = new_progress
     if ped.progress >= ped.length or (ped.progress <= 0.0 and ped.direction < 0):

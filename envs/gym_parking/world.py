@@ -92,7 +92,7 @@ class CollisionWorld:
             {CONTACT_NAMES.get(h.shape.collision_type, "obstacle") for h in hits if h.shape is not None}
         )
 
-    def point_blocked_by_ego(self, xy: np.ndarray, clearance: float) -> bool:
-        """Whether a disc of radius PEDESTRIAN_RADIUS + ``clearance`` at ``xy`` overlaps the ego footprint."""
+    def pedestrian_gap(self, xy: np.ndarray) -> float:
+        """Distance (m) from a pedestrian disc centred at ``xy`` to the ego footprint; negative when they overlap."""
         q = self.ego_shape.point_query((float(xy[0]), float(xy[1])))
-        return q.distance < PEDESTRIAN_RADIUS + clearance
+        return q.distance - PEDESTRIAN_RADIUS

@@ -57,9 +57,8 @@ def _attempts(coarse: PlannerConfig, first: str, second: str) -> tuple[PlannerCo
     )
 
 
-# Budgets are in expansions (deterministic: the same episode plans the same path on a busy machine); the time
-# limit is only a safety net.
-_COARSE = {"time_limit": 10.0, "max_expansions": 300}
+# Budgets are in expansions (deterministic: the same episode plans the same path on a busy machine).
+_COARSE = {"max_expansions": 300}
 PERPENDICULAR_PLANNER = _attempts(PlannerConfig(turn_radius=4.7, margin=0.2, **_COARSE), "forward", "reverse")
 PARALLEL_PLANNER = _attempts(
     PlannerConfig(turn_radius=4.6, margin=0.15, soft_clearance=0.4, **_COARSE), "reverse", "forward"

@@ -96,8 +96,9 @@ class PlannerConfig:
     """Weighted A*: f = g + w h (greedier, much faster; the shortcut pass recovers most of the lost quality)."""
     max_expansions: int = 4000
     """Search budget in node expansions (deterministic)."""
-    time_limit: float = 1.5
-    """Safety net on the search's wall time, s."""
+    time_limit: float | None = None
+    """Optional cap on the search's wall time, s. Off by default: a wall-clock cut-off would make the plan (and so
+    a recorded episode) depend on the machine's load; the expansion budget bounds the search deterministically."""
     extra_expansions: int = 8
     """Expansions after the first solution, looking for a cheaper one."""
     shot_distance: float = 25.0
@@ -355,7 +356,9 @@ class Planner:
                 since_best += 1
                 if since_best > c.extra_expansions:
                     break
-            if expansions >= c.max_expansions or time.perf_counter() - t0 > c.time_limit:
+            if expansions >= c.max_expansions or (
+                c.time_limit is not None and time.perf_counter() - t0 > c.time_limit
+            ):
                 break
             self._expand(idx, nodes, open_heap, closed, step_samples, target, from_goal)
         elapsed = time.perf_counter() - t0
