@@ -16,6 +16,7 @@ from typing import Any
 
 from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
+from gym_parking import MAX_EPISODE_STEPS
 from gym_parking.env import TASK_DESCRIPTIONS, ParkingEnv
 from gym_parking.features import BEV_GT_SPEC, lerobot_dataset_features
 
@@ -93,6 +94,11 @@ def _report(kind: str, **data: Any) -> None:
         _progress_queue.put((kind, data))
 
 
+ENCODER_QUEUE_FRAMES = 2 * MAX_EPISODE_STEPS + 10
+"""Frames per camera the streaming encoder may buffer: more than the longest episode (the env truncates at
+``MAX_EPISODE_STEPS``; the recorder's ``max_steps`` can only shorten episodes)."""
+
+
 def record_segment(job: SegmentJob) -> dict[str, Any]:
     """Record a segment into ``job.partial_dir``, finalize it and rename it to ``job.final_dir``.
 
@@ -118,6 +124,13 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
         video_backend="pyav",
         # One encoder thread: the workers already occupy every core.
         encoder_threads=1,
+        # Encode frames as they are added (LeRobot's streaming encoder) instead of writing a PNG per camera frame
+        # and reading them all back at save_episode: measured 1.6x faster on this machine. Only frames of an
+        # episode that passed the quality filter are ever added, so nothing needs to be discarded mid-stream.
+        streaming_encoding=True,
+        # A whole episode is added at once, faster than the encoder drains it, and LeRobot's streaming encoder
+        # DROPS frames when its queue is full: the queue must hold a full episode.
+        encoder_queue_maxsize=ENCODER_QUEUE_FRAMES,
     )
     driver: Driver = make_driver(settings.driver)
     envs: dict[str, ParkingEnv] = {}
