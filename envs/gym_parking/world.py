@@ -47,7 +47,6 @@ class CollisionWorld:
             body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             shape = pymunk.Circle(body, PEDESTRIAN_RADIUS)
             shape.collision_type = CT_PEDESTRIAN
-            shape.sensor = False
             self.ped_bodies.append(body)
             self.ped_shapes.append(shape)
         self._ped_in_space = [False] * max_pedestrians
