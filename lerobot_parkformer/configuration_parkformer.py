@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.optim import AdamWConfig
+from lerobot.optim.schedulers import CosineAnnealingWithWarmupSchedulerConfig
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS, ActionBins
 from gym_parking.features import (
@@ -163,6 +164,9 @@ class ParkformerConfig(PreTrainedConfig):
     optimizer_lr: float = 1e-4
     optimizer_weight_decay: float = 1e-4
     optimizer_grad_clip_norm: float = 10.0
+    scheduler_warmup_steps: int | None = None
+    """LeRobot's ``cosine_annealing_with_warmup`` schedule: linear warm-up over this many steps, then cosine decay
+    to zero at the run's last step (``--steps``). None: constant learning rate."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -241,8 +245,10 @@ class ParkformerConfig(PreTrainedConfig):
             grad_clip_norm=self.optimizer_grad_clip_norm,
         )
 
-    def get_scheduler_preset(self) -> None:
-        return None
+    def get_scheduler_preset(self) -> CosineAnnealingWithWarmupSchedulerConfig | None:
+        if self.scheduler_warmup_steps is None:
+            return None
+        return CosineAnnealingWithWarmupSchedulerConfig(num_warmup_steps=self.scheduler_warmup_steps)
 
     def validate_features(self) -> None:
         missing = [k for k in self.required_input_keys() if k not in (self.input_features or {})]

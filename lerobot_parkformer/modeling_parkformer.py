@@ -385,10 +385,14 @@ class ParkformerModel(nn.Module):
         return self.lss(feats)
 
     def resample_bev(self, raster: Tensor) -> Tensor:
-        """GT raster (B, 5, r, c) over the same extent -> (B, 5, rows, cols) float in {0, 1}.
+        """GT raster (B, 5, r, c) {0, 1}, or its bit-packed form (B, r, c) (bit k = class k, as recorded), over the
+        same extent -> (B, 5, rows, cols) float in {0, 1}.
 
         Coarser target grids take the max over each block (an object that touches a cell occupies it).
         """
+        if raster.ndim == 3:
+            bits = torch.arange(NUM_BEV_CLASSES, device=raster.device)
+            raster = (raster.long()[:, None] >> bits[None, :, None, None]) & 1
         raster = raster.float()
         if tuple(raster.shape[-2:]) == self.bev_shape:
             return raster
@@ -565,9 +569,10 @@ class ParkformerPolicy(PreTrainedPolicy):
                 expect(key, (3, h, w))
         else:
             got = tuple(batch[OBS_BEV].shape)
-            if len(got) != 4 or got[:2] != (b, NUM_BEV_CLASSES):
+            if not ((len(got) == 4 and got[:2] == (b, NUM_BEV_CLASSES)) or (len(got) == 3 and got[0] == b)):
                 raise ValueError(
-                    f"ParkFormer input feature '{OBS_BEV}' must be (B, {NUM_BEV_CLASSES}, r, c), got {got}"
+                    f"ParkFormer input feature '{OBS_BEV}' must be (B, {NUM_BEV_CLASSES}, r, c) masks or (B, r, c) "
+                    f"bit-packed, got {got}"
                 )
         if cfg.use_pedestrians:
             got = tuple(batch[OBS_PEDESTRIANS].shape)

@@ -27,6 +27,7 @@ from gym_parking.features import (  # noqa: E402
     OBS_PEDESTRIANS,
     OBS_PEDESTRIANS_FUTURE,
     lerobot_dataset_features,
+    unpack_bev,
 )
 from gym_parking.rig import CAMERA_NAMES  # noqa: E402
 from lerobot_parkformer.tokenizer import ControlTokenizer  # noqa: E402
@@ -239,10 +240,59 @@ def test_depth_and_bev_targets(tmp_path: Path) -> None:
     record_dataset(settings, RecordOptions(repo_id="test/aux", root=root, workers=0, progress=False))
     ds = LeRobotDataset("test/aux", root=root, video_backend="pyav")
     item = ds[3]
-    depth, bev = item["observation.depth"], item["observation.bev"]
-    assert depth.shape == (4, 16, 16) and bev.shape == (5, 64, 64)
+    depth, packed = item["observation.depth"], item["observation.bev"]
+    assert depth.shape == (4, 16, 16) and packed.shape == (64, 64) and int(packed.max()) < 32
+    bev = torch.from_numpy(unpack_bev(packed.numpy()))
     assert float(depth.max()) <= 12.5 and float(depth.min()) >= 0.0 and float(depth.max()) > 0.5
     assert (
         set(torch.unique(bev).tolist()) <= {0, 1} and bev[0].sum() > 0
     )  # the ego is drawn in its own raster
     assert validate_dataset(root).ok
+
+
+def test_camera_free_recording_with_action_noise(tmp_path: Path) -> None:
+    """``--no-cameras --bev --action-noise``: no camera features, a valid dataset, and clean recorded labels."""
+    settings = RecordSettings(
+        episodes=2,
+        max_steps=20,
+        bev=True,
+        cameras=False,
+        action_noise=0.3,
+        driver=DRIVER,
+        quality=QualityFilter(max_position_error=1e9, max_orientation_error_deg=1e9, require_success=False),
+    )
+    root = tmp_path / "nocam"
+    record_dataset(settings, RecordOptions(repo_id="test/nocam", root=root, workers=0, progress=False))
+    ds = LeRobotDataset("test/nocam", root=root)
+    assert not any(k.startswith("observation.images.") for k in ds.meta.features)
+    assert ds[0]["observation.bev"].shape == (64, 64)
+    assert validate_dataset(root).ok
+    # The frames record the driver's (snapped) control, not the noisy one the env executed.
+    bins = ActionBins.load(root / "meta" / "action_bins.json")
+    actions = np.stack([ds[i][ACTION].numpy() for i in range(len(ds))])
+    assert np.allclose(bins.snap(actions), actions)
+
+
+def test_action_noise_is_deterministic_and_changes_the_trajectory() -> None:
+    quality = QualityFilter(max_position_error=1e9, max_orientation_error_deg=1e9, require_success=False)
+    base = dict(episodes=1, max_steps=25, bev=True, cameras=False, driver=DRIVER, quality=quality)
+    noisy = RecordSettings(**base, action_noise=0.3)
+    clean = RecordSettings(**base)
+
+    def states(settings: RecordSettings) -> np.ndarray:
+        env = make_env("perpendicular", settings)
+        rec = rollout(env, make_driver(DRIVER), seed=11, settings=settings)
+        return np.stack([f["observation.state"] for f in rec.frames])
+
+    a, b, c = states(noisy), states(noisy), states(clean)
+    assert np.array_equal(a, b)  # same seed, same noise, same episode
+    assert not np.allclose(a, c)  # the noise is executed
+
+
+def test_camera_free_settings_need_the_bev() -> None:
+    with pytest.raises(ValueError, match="camera-free"):
+        RecordSettings(cameras=False)
+    with pytest.raises(ValueError, match="camera-free"):
+        RecordSettings(cameras=False, bev=True, depth=True)
+    with pytest.raises(ValueError, match="action_noise"):
+        RecordSettings(action_noise=-0.1)

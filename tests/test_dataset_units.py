@@ -115,3 +115,15 @@ def test_rig_metadata_has_every_camera() -> None:
     k = np.array(rig["cameras"][0]["intrinsics"])
     assert k.shape == (3, 3) and k[0, 2] == 64.0
     assert np.array(rig["cameras"][1]["extrinsics"]).shape == (4, 4)
+
+
+def test_bev_packing_roundtrips() -> None:
+    from gym_parking.features import pack_bev, unpack_bev
+
+    rng = np.random.default_rng(0)
+    masks = (rng.random((3, 5, 7, 9)) > 0.6).astype(np.uint8)
+    packed = pack_bev(masks)
+    assert packed.shape == (3, 7, 9) and packed.dtype == np.uint8
+    assert np.array_equal(unpack_bev(packed), masks)
+    with pytest.raises(ValueError, match="pack_bev"):
+        pack_bev(np.zeros((9, 4, 4)))

@@ -374,3 +374,33 @@ def test_expert_large_sweep(scenario: str) -> None:
     s = summarize(records)
     assert s["success_rate"] >= 99.0 and s["collision_rate"] == 0.0, s["failures"]
     assert s["within_target"] >= 95.0, s["imprecise"]
+
+
+def _standstill_brake_frames(scenario: str, seed: int, rolling_start: bool) -> tuple[int, bool]:
+    """Frames braking at a standstill without pedestrians (no yielding), and whether the episode parked."""
+    from dataclasses import replace
+
+    from gym_parking.expert.expert import ExpertConfig
+
+    base = ExpertConfig()
+    config = replace(base, tracker=replace(base.tracker, rolling_start=rolling_start))
+    env = _env(scenario, max_pedestrians=0)
+    obs, _ = env.reset(seed=seed)
+    expert = ParkingExpert(config, snap=True)
+    expert.reset(env)
+    count = 0
+    while True:
+        a = expert.act(obs)
+        count += int(abs(float(obs["agent_pos"][0])) < 0.05 and a[0] <= -1.0)
+        obs, _, terminated, truncated, info = env.step(a)
+        if terminated or truncated:
+            return count, bool(info["is_success"])
+
+
+@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
+def test_rolling_start_cuts_standstill_braking(scenario: str) -> None:
+    """The rolling start (the default) removes most standstill pre-steer frames and still parks."""
+    rolling, parked = _standstill_brake_frames(scenario, 3, rolling_start=True)
+    waiting, parked_waiting = _standstill_brake_frames(scenario, 3, rolling_start=False)
+    assert parked and parked_waiting
+    assert rolling < waiting, (rolling, waiting)

@@ -196,3 +196,21 @@ def test_processor_normalizes_state_only_and_round_trips(tmp_path):
     reloaded = PolicyProcessorPipeline.from_pretrained(tmp_path, config_filename="policy_preprocessor.json")
     torch.testing.assert_close(reloaded(dict(batch))[OBS_STATE], out[OBS_STATE])
     torch.testing.assert_close(reloaded(dict(batch))[OBS_GOAL], batch[OBS_GOAL])
+
+
+def test_scheduler_preset_is_lerobots_cosine_with_warmup():
+    assert tiny_config().get_scheduler_preset() is None  # constant learning rate by default
+    cfg = tiny_config(scheduler_warmup_steps=10)
+    policy = ParkformerPolicy(cfg)
+    optimizer = cfg.get_optimizer_preset().build(policy.get_optim_params())
+    scheduler = cfg.get_scheduler_preset().build(optimizer, num_training_steps=100)
+    lrs = []
+    for _ in range(100):
+        lrs.append(optimizer.param_groups[0]["lr"])
+        optimizer.step()
+        scheduler.step()
+    peak = cfg.optimizer_lr
+    assert lrs[0] == 0.0 and abs(lrs[10] - peak) < 1e-12  # linear warm-up to the configured rate ...
+    assert (
+        all(a >= b for a, b in zip(lrs[10:], lrs[11:], strict=False)) and lrs[-1] < 0.01 * peak
+    )  # ... cosine to 0

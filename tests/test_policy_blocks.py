@@ -213,3 +213,16 @@ def test_efficientnet_backbone_option(tmp_path):
     torch.testing.assert_close(loaded.net[0][0].weight, ref.features[0][0].weight)
     policy_model = ParkformerModel(tiny_config(backbone="efficientnet_b0"))
     assert policy_model.lss.depth_head.in_channels == bb.out_channels
+
+
+def test_bit_packed_gt_bev_equals_the_masks():
+    """The dataset's bit-packed raster (B, r, c) gives the same BEV and memory as the env's (B, 5, r, c) masks."""
+    from gym_parking.features import pack_bev
+
+    model = ParkformerModel(tiny_config(perception="bev_gt")).eval()
+    batch = synthetic_batch(2)
+    packed = torch.from_numpy(pack_bev(batch[OBS_BEV].numpy()))
+    assert packed.shape == batch[OBS_BEV].shape[:1] + batch[OBS_BEV].shape[2:]
+    torch.testing.assert_close(model.resample_bev(packed), model.resample_bev(batch[OBS_BEV]))
+    with torch.no_grad():
+        torch.testing.assert_close(model.encode({**batch, OBS_BEV: packed})[0], model.encode(batch)[0])

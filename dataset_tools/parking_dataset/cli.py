@@ -97,6 +97,18 @@ def build_parser() -> argparse.ArgumentParser:
         "--bev", action="store_true", help="also record observation.bev (ground-truth BEV masks, 64 x 64)"
     )
     rec.add_argument(
+        "--no-cameras",
+        action="store_true",
+        help="leave the cameras out (needs --bev): a fast camera-free dataset for perception=bev_gt",
+    )
+    rec.add_argument(
+        "--action-noise",
+        type=float,
+        default=RecordSettings.action_noise,
+        help="DART exploration: std of the correlated noise added to the executed (not the recorded) control, "
+        "in units of full pedal / lock (default 0: none)",
+    )
+    rec.add_argument(
         "--slot-split",
         choices=("train", "eval", "all"),
         default="train",
@@ -187,6 +199,8 @@ def _cmd_record(args: argparse.Namespace) -> int:
         slot_split=args.slot_split,
         depth=args.depth,
         bev=args.bev,
+        cameras=not args.no_cameras,
+        action_noise=args.action_noise,
         max_steps=args.max_steps,
         max_attempts=args.max_attempts,
         quality=QualityFilter(

@@ -28,10 +28,11 @@ from gym_parking.features import (
     OBS_PEDESTRIANS_FUTURE,
     OBS_STATE,
     PED_FUTURE,
+    pack_bev,
 )
 from gym_parking.rig import CAMERA_NAMES
 
-from .settings import RecordSettings
+from .settings import NOISE_CORRELATION, RecordSettings
 
 
 class Driver(Protocol):
@@ -45,7 +46,7 @@ class Driver(Protocol):
 
 
 def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
-    """The env a recording uses (cameras on; depth and BEV rasters only when recorded)."""
+    """The env a recording uses (cameras unless camera-free; depth and BEV rasters only when recorded)."""
     if settings.bev and not (
         BEV_GT_SPEC.x_min == -BEV_GT_SPEC.x_max == BEV_GT_SPEC.y_min == -BEV_GT_SPEC.y_max
     ):
@@ -58,7 +59,7 @@ def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
         scenario=scenario,
         render_mode=None,
         image_size=tuple(settings.image_size),
-        use_cameras=True,
+        use_cameras=settings.cameras,
         depth=settings.depth,
         bev=settings.bev,
         bev_range=BEV_GT_SPEC.x_max,
@@ -175,6 +176,10 @@ def rollout(
     """
     obs, info = env.reset(seed=seed)
     driver.reset(env)
+    # The noise has its own generator seeded by the episode seed: the same seed gives the same episode.
+    noise_rng = np.random.default_rng([int(seed), 0x5EED])
+    noise = np.zeros(2)
+    innovation = settings.action_noise * math.sqrt(1.0 - NOISE_CORRELATION**2)
     start_pose = _pose(env)
     frames: list[dict[str, np.ndarray]] = []
     ped_xy, ped_mask, poses = [], [], []
@@ -192,17 +197,28 @@ def rollout(
         if done or (settings.max_steps is not None and len(frames) >= settings.max_steps):
             break
         action = bins.snap(np.asarray(driver.act(obs), dtype=np.float64)).astype(np.float32)
-        frame = {key: obs["pixels"][name] for key, name in zip(CAMERA_KEYS, CAMERA_NAMES, strict=True)}
+        frame = (
+            {key: obs["pixels"][name] for key, name in zip(CAMERA_KEYS, CAMERA_NAMES, strict=True)}
+            if settings.cameras
+            else {}
+        )
         frame[OBS_STATE] = obs["agent_pos"]
         frame[OBS_GOAL] = obs["goal"]
         frame[OBS_PEDESTRIANS] = peds
         if settings.depth:
             frame[OBS_DEPTH] = downsample_depth(obs["depth"])
         if settings.bev:
-            frame[OBS_BEV] = obs["bev"]
+            frame[OBS_BEV] = pack_bev(obs["bev"])
         frame[ACTION] = action
         frames.append(frame)
-        obs, _, terminated, truncated, info_end = env.step(action)
+        executed = action
+        if settings.action_noise > 0.0:
+            noise = NOISE_CORRELATION * noise + innovation * noise_rng.standard_normal(2)
+            executed = action.copy()
+            if action[0] > -1.0:
+                executed[0] = np.clip(action[0] + noise[0], -1.0, 1.0)
+            executed[1] = np.clip(action[1] + noise[1], -1.0, 1.0)
+        obs, _, terminated, truncated, info_end = env.step(executed)
         done = terminated or truncated
     future = pedestrian_future(np.stack(ped_xy), np.stack(ped_mask), np.stack(poses))
     for frame, fut in zip(frames, future, strict=True):

@@ -61,6 +61,10 @@ class QualityFilter:
         return None
 
 
+NOISE_CORRELATION = 0.8
+"""Step-to-step correlation of the recording's action noise (about 0.5 s of drift at 10 Hz)."""
+
+
 @dataclass(frozen=True)
 class RecordSettings:
     """Everything that determines the recorded content (not where it is written or how many workers write it)."""
@@ -74,6 +78,14 @@ class RecordSettings:
     """Target slots the expert parks in: E2E Parking's even slots (``train``); the odd ones stay for evaluation."""
     depth: bool = False
     bev: bool = False
+    cameras: bool = True
+    """Record the four cameras (False: a camera-free dataset of state, goal, pedestrians and the GT BEV, for
+    ``perception=bev_gt``; it records in seconds instead of minutes and trains without video decoding)."""
+    action_noise: float = 0.0
+    """DART-style exploration: the env executes the driver's control plus temporally correlated Gaussian noise
+    (AR(1), correlation :data:`NOISE_CORRELATION` per step, this std in units of full pedal / full lock) while the
+    frame records the driver's clean control, so the data shows how the expert recovers from the drift a learned
+    policy makes. No noise is added while the driver brakes fully (standstill holds stay holds)."""
     max_steps: int | None = None
     """Cut episodes after this many steps (None: the env's own 30 s timeout)."""
     max_attempts: int = 50
@@ -95,6 +107,12 @@ class RecordSettings:
             raise ValueError(f"image_size must be positive, got {self.image_size}")
         if self.max_attempts < 1:
             raise ValueError(f"max_attempts must be >= 1, got {self.max_attempts}")
+        if not self.cameras and (self.depth or not self.bev):
+            raise ValueError(
+                "a camera-free recording needs bev=True and depth=False (depth targets are per camera)"
+            )
+        if not (0.0 <= self.action_noise <= 1.0) or not math.isfinite(self.action_noise):
+            raise ValueError(f"action_noise must be in [0, 1], got {self.action_noise}")
         if self.max_steps is not None and self.max_steps < 2:
             raise ValueError(
                 f"max_steps must be >= 2 (LeRobot needs 2 frames for stats), got {self.max_steps}"

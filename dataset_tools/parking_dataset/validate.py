@@ -32,6 +32,7 @@ from gym_parking.features import (
     CAMERA_KEYS,
     OBS_BEV,
     OBS_DEPTH,
+    OBS_IMAGE_PREFIX,
     lerobot_dataset_features,
 )
 from gym_parking.rig import CAMERA_NAMES
@@ -85,13 +86,15 @@ def _read_json(report: ValidationReport, root: Path, rel: str) -> Any | None:
 
 def expected_features(info_features: dict[str, dict]) -> dict[str, dict]:
     """The contract's features for the image size found in the dataset and the optional keys it recorded."""
+    cameras = any(k.startswith(OBS_IMAGE_PREFIX) for k in info_features)
     cam = info_features.get(CAMERA_KEYS[0], {})
     shape = cam.get("shape") or [0, 0, 3]
     bev = info_features.get(OBS_BEV)
     return lerobot_dataset_features(
         (int(shape[0]), int(shape[1])),
         use_videos=True,
-        bev_shape=tuple(bev["shape"][1:]) if bev else None,
+        cameras=cameras or bev is None,
+        bev_shape=tuple(bev["shape"][-2:]) if bev else None,
         depth=OBS_DEPTH in info_features,
         pedestrians_future=True,
     )
@@ -121,13 +124,14 @@ def _check_features(report: ValidationReport, features: dict[str, dict]) -> dict
     cams = [
         k for k, ft in features.items() if ft.get("dtype") == "video" and k.startswith("observation.images.")
     ]
-    if len(cams) != len(CAMERA_NAMES):
+    camera_free = not any(k.startswith(OBS_IMAGE_PREFIX) for k in features) and OBS_BEV in features
+    if len(cams) != len(CAMERA_NAMES) and not camera_free:
         report.error(
             f"{len(cams)} camera video features ({cams}), expected {len(CAMERA_NAMES)} ({list(CAMERA_KEYS)})"
         )
-    if OBS_BEV in features and tuple(features[OBS_BEV]["shape"][1:]) != BEV_GT_SPEC.shape:
+    if OBS_BEV in features and tuple(features[OBS_BEV]["shape"][-2:]) != BEV_GT_SPEC.shape:
         report.warn(
-            f"'{OBS_BEV}' grid {tuple(features[OBS_BEV]['shape'][1:])} differs from the default {BEV_GT_SPEC.shape}"
+            f"'{OBS_BEV}' grid {tuple(features[OBS_BEV]['shape'][-2:])} differs from the default {BEV_GT_SPEC.shape}"
         )
     return expected
 
@@ -351,7 +355,7 @@ def _check_extra_meta(report: ValidationReport, root: Path, info: dict[str, Any]
                     f"{RIG_RELPATH}: camera '{c.get('name')}' lacks a 3x3 intrinsics or 4x4 extrinsics matrix"
                 )
         h, w = info["features"].get(CAMERA_KEYS[0], {}).get("shape", [0, 0])[:2]
-        if rig.get("image_size") != {"height": h, "width": w}:
+        if CAMERA_KEYS[0] in info["features"] and rig.get("image_size") != {"height": h, "width": w}:
             report.error(f"{RIG_RELPATH} is for images {rig.get('image_size')}, the videos are {h} x {w}")
     eps = _read_json(report, root, EPISODES_RELPATH)
     if eps is not None and len(eps.get("episodes", [])) != info.get("total_episodes"):

@@ -67,6 +67,7 @@ def dataset_features(settings: RecordSettings) -> dict[str, dict]:
     return lerobot_dataset_features(
         tuple(settings.image_size),
         use_videos=True,
+        cameras=settings.cameras,
         bev_shape=BEV_GT_SPEC.shape if settings.bev else None,
         depth=settings.depth,
         pedestrians_future=True,

@@ -26,12 +26,15 @@ simply skipped):
     leaves or after the end of the episode). Target of the pedestrian GRU's trajectory loss. It is recorded
     rather than obtained with ``observation_delta_indices`` because LeRobot applies those to every
     ``observation.*`` key, which would load and decode F extra frames of all four cameras per sample.
-``observation.bev``  (5, rows, cols) {0, 1} (stored as uint8, float after the policy's preprocessing):
-    ground-truth BEV raster in the :class:`gym_parking.rig.BevSpec` convention (row i grows with ego x forward,
-    column j with ego y left), channels :data:`gym_parking.rig.BEV_CLASSES`. It always covers the paper's extent
-    [-10, 10] m x [-10, 10] m; the resolution is rows / 20 m (:data:`BEV_GT_SPEC` by default, 64 x 64 at
-    0.3125 m). The policy resamples it to its own grid. Used by ``perception=bev_gt`` (input) and by the
-    auxiliary BEV-segmentation loss (target).
+``observation.bev``  (rows, cols) uint8, bit-packed: bit c of a cell is set where class c of
+    :data:`gym_parking.rig.BEV_CLASSES` is present (:func:`pack_bev` / :func:`unpack_bev`). The env's own ``bev``
+    observation is the unpacked (5, rows, cols) {0, 1} form; the policy accepts both. Packed, a frame is 5x fewer
+    values, which is what LeRobot's per-row conversion of array features costs (the 5-channel form made data
+    loading 4x slower than the model update on CPU). Ground-truth BEV raster in the
+    :class:`gym_parking.rig.BevSpec` convention (row i grows with ego x forward, column j with ego y left). It
+    always covers the paper's extent [-10, 10] m x [-10, 10] m; the resolution is rows / 20 m
+    (:data:`BEV_GT_SPEC` by default, 64 x 64 at 0.3125 m). The policy resamples it to its own grid. Used by
+    ``perception=bev_gt`` (input) and by the auxiliary BEV-segmentation loss (target).
 ``observation.depth``  (4, h, w) float32 metres: per camera (CAMERA_NAMES order) the camera-frame z depth
     (the LSS depth, not the ray length) of the surface seen at each pixel, at a reduced resolution (default
     h = w = 16 = image size / 8, the backbone stride; downsample with the minimum over each block, i.e. the
@@ -46,6 +49,8 @@ Output:
 from __future__ import annotations
 
 from typing import Any
+
+import numpy as np
 
 from .rig import BEV_CLASSES, CAMERA_NAMES, BevSpec
 
@@ -95,6 +100,7 @@ def lerobot_dataset_features(
     image_size: tuple[int, int] = IMAGE_SIZE,
     *,
     use_videos: bool = True,
+    cameras: bool = True,
     bev_shape: tuple[int, int] | None = BEV_GT_SPEC.shape,
     depth: bool = True,
     pedestrians_future: bool = True,
@@ -104,16 +110,24 @@ def lerobot_dataset_features(
     Args:
         image_size: (height, width) of the cameras.
         use_videos: store cameras as ``video`` (else ``image``, PNG).
+        cameras: include the four cameras (False: a camera-free dataset for ``perception=bev_gt``, which then
+            needs ``bev_shape``).
         bev_shape: (rows, cols) of the GT BEV raster over [-10, 10] m, or None to leave ``observation.bev`` out.
         depth: include ``observation.depth`` at image size / :data:`DEPTH_STRIDE`.
         pedestrians_future: include ``observation.pedestrians_future``.
     """
     h, w = image_size
     cam_dtype = "video" if use_videos else "image"
-    feats: dict[str, dict[str, Any]] = {
-        key: {"dtype": cam_dtype, "shape": (h, w, 3), "names": ["height", "width", "channels"]}
-        for key in CAMERA_KEYS
-    }
+    if not cameras and depth:
+        raise ValueError("depth targets need the cameras (cameras=False with depth=True)")
+    feats: dict[str, dict[str, Any]] = {}
+    if cameras:
+        feats.update(
+            {
+                key: {"dtype": cam_dtype, "shape": (h, w, 3), "names": ["height", "width", "channels"]}
+                for key in CAMERA_KEYS
+            }
+        )
     feats[OBS_STATE] = {"dtype": "float32", "shape": (STATE_DIM,), "names": list(STATE_NAMES)}
     feats[OBS_GOAL] = {"dtype": "float32", "shape": (GOAL_DIM,), "names": list(GOAL_NAMES)}
     feats[OBS_PEDESTRIANS] = {
@@ -128,11 +142,7 @@ def lerobot_dataset_features(
             "names": ["pedestrian", "time", "feature"],
         }
     if bev_shape is not None:
-        feats[OBS_BEV] = {
-            "dtype": "uint8",
-            "shape": (NUM_BEV_CLASSES, *bev_shape),
-            "names": ["class", "row", "col"],
-        }
+        feats[OBS_BEV] = {"dtype": "uint8", "shape": tuple(bev_shape), "names": ["row", "col"]}
     if depth:
         feats[OBS_DEPTH] = {
             "dtype": "float32",
@@ -141,3 +151,19 @@ def lerobot_dataset_features(
         }
     feats[ACTION] = {"dtype": "float32", "shape": (ACTION_DIM,), "names": list(ACTION_NAMES)}
     return feats
+
+
+def pack_bev(masks: np.ndarray) -> np.ndarray:
+    """(..., C, rows, cols) {0, 1} masks (C <= 8) -> (..., rows, cols) uint8 with bit c set where mask c is."""
+    masks = np.asarray(masks)
+    if masks.ndim < 3 or masks.shape[-3] > 8:
+        raise ValueError(f"pack_bev needs (..., C <= 8, rows, cols) masks, got shape {masks.shape}")
+    weights = (1 << np.arange(masks.shape[-3], dtype=np.uint16)).reshape(-1, 1, 1)
+    return ((masks != 0).astype(np.uint16) * weights).sum(axis=-3).astype(np.uint8)
+
+
+def unpack_bev(packed: np.ndarray, channels: int = NUM_BEV_CLASSES) -> np.ndarray:
+    """Inverse of :func:`pack_bev`: (..., rows, cols) uint8 -> (..., channels, rows, cols) uint8 in {0, 1}."""
+    packed = np.asarray(packed).astype(np.uint8)
+    bits = np.arange(channels, dtype=np.uint8).reshape(-1, 1, 1)
+    return (packed[..., None, :, :] >> bits) & 1

@@ -58,6 +58,12 @@ class TrackerConfig:
     """At a segment start, turn the wheel to within this of its target before moving, rad."""
     max_align_time: float = 0.6
     """... but inside the success box wait at most this long (a 1 s standstill there ends the episode), s."""
+    rolling_start: bool = True
+    """Start moving as soon as the gear is engaged and creep (``creep_speed``) until the wheel reaches its target,
+    instead of waiting at a standstill for the wheel. A policy imitating the expert cannot see the plan, so it
+    cannot tell when a standstill pre-steer would end; braking frames at a standstill then teach it to stay put."""
+    rolling_start_min_length: float = 2.0
+    """... only on gear segments at least this long, m (short corrections inside a slot still pre-steer)."""
     deviation_limit: float = 0.35
     """Lateral error that aborts the segment for a re-plan, m."""
     heading_deviation_limit: float = math.radians(12.0)
@@ -133,6 +139,9 @@ class PathTracker:
         self.idx = 0
         self.moving = False
         """True once the current segment's start alignment is done."""
+        self.align_time = 0.0
+        self.aligning = False
+        """Rolling start: moving, but the wheel has not reached the segment's first curvature yet."""
         self.profiles = []
         for a, b in self.segments:
             d = int(path.direction[a])
@@ -236,11 +245,14 @@ class PathTracker:
         if not self.moving:
             # Segment start: engage the gear and pre-steer at a standstill, so the car starts on its arc.
             target = math.atan(p.wheelbase * float(path.curvature[a]))
+            rolling = cfg.rolling_start and float(path.s[b] - path.s[a]) >= cfg.rolling_start_min_length
             aligned = abs(steer - target) < cfg.align_tolerance or (
                 hurry and self.standstill_time >= cfg.max_align_time
             )
-            if standing and (gear == 1) == want_reverse and aligned:
+            if standing and (gear == 1) == want_reverse and (aligned or rolling):
                 self.moving = True
+                self.aligning = not aligned
+                self.align_time = 0.0
             else:
                 return TrackerOutput(-1.0, target / p.max_steer, want_reverse, False, False)
 
@@ -262,6 +274,16 @@ class PathTracker:
         v_now = speed * d  # speed in the wanted direction
         v_ref = float(self.profiles[self.seg][i - a])
         v_ref = max(v_ref, cfg.creep_speed)  # creep to the stop; the stop itself is the braking law below
+        if self.aligning:
+            # Rolling start: creep while the wheel is still turning towards the segment's first curvature.
+            # It ends once the wheel is where the tracker wants it (or after max_align_time of creeping).
+            self.align_time += 0.1
+            self.aligning = (
+                abs(steer - steer_cmd * p.max_steer) >= 2.0 * cfg.align_tolerance
+                and self.align_time < cfg.max_align_time
+            )
+            if self.aligning:
+                v_ref = min(v_ref, cfg.creep_speed)
         accel = cfg.speed_gain * (v_ref - v_now)
         if v_now > 0.0:
             # The deceleration that stops the car exactly at the segment end; take over once the profile's
