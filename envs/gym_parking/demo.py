@@ -1,9 +1,9 @@
-"""The main job's demo: drive both scenarios, write an mp4 of the top view and the cameras, print the metrics.
+"""Expert demo episodes: drive both scenarios with the scripted expert, film them, print the metrics.
 
-    parking-demo [--output-dir outputs/demo] [--seed 0] [--episodes 1]
+    python -m gym_parking.demo [--output-dir outputs/demo] [--seed 0] [--episodes 1]
 
-Each episode is driven by the scripted expert (``gym_parking.expert``), which plans a Reeds-Shepp / hybrid A*
-path into the slot and yields to pedestrians. No download and no account are needed.
+This is ``parking-demo --expert-only`` (the main job, ``lerobot_parkformer.demo``, evaluates the embedded policy
+checkpoint beside the expert).
 """
 
 from __future__ import annotations
@@ -57,19 +57,13 @@ def run_episode(scenario: str, seed: int, video_path: Path | None) -> dict:
     }
 
 
-def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument("--output-dir", type=Path, default=Path("outputs/demo"))
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--episodes", type=int, default=1, help="episodes per scenario (videos of the first)")
-    args = parser.parse_args(argv)
+def expert_episodes(output_dir: Path, seed: int, episodes: int) -> None:
+    """``--expert-only``: single expert episodes per scenario, the first one filmed, metrics to ``metrics.json``."""
     records = []
     for scenario in GYM_IDS:
-        for k in range(args.episodes):
-            video = args.output_dir / f"{scenario}_seed{args.seed + k}.mp4" if k == 0 else None
-            rec = run_episode(scenario, args.seed + k, video)
+        for k in range(episodes):
+            video = output_dir / f"{scenario}_seed{seed + k}.mp4" if k == 0 else None
+            rec = run_episode(scenario, seed + k, video)
             records.append(rec)
             print(
                 f"{scenario:13s} seed={rec['seed']:<4d} {rec['termination']:10s} PE={rec['position_error_m']:.3f} m "
@@ -79,8 +73,19 @@ def main(argv: list[str] | None = None) -> None:
     sr = 100.0 * np.mean([r["success"] for r in records])
     cr = 100.0 * np.mean([r["collision"] for r in records])
     print(f"episodes={len(records)} SR={sr:.1f} % CR={cr:.1f} %")
-    args.output_dir.mkdir(parents=True, exist_ok=True)
-    (args.output_dir / "metrics.json").write_text(json.dumps(records, indent=2))
+    output_dir.mkdir(parents=True, exist_ok=True)
+    (output_dir / "metrics.json").write_text(json.dumps(records, indent=2))
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--output-dir", type=Path, default=Path("outputs/demo"))
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--episodes", type=int, default=1, help="episodes per scenario (videos of the first)")
+    args = parser.parse_args(argv)
+    expert_episodes(args.output_dir, args.seed, args.episodes)
 
 
 if __name__ == "__main__":

@@ -62,8 +62,9 @@ class TrackerConfig:
     """Start moving as soon as the gear is engaged and creep (``creep_speed``) until the wheel reaches its target,
     instead of waiting at a standstill for the wheel. A policy imitating the expert cannot see the plan, so it
     cannot tell when a standstill pre-steer would end; braking frames at a standstill then teach it to stay put."""
-    rolling_start_min_length: float = 2.0
-    """... only on gear segments at least this long, m (short corrections inside a slot still pre-steer)."""
+    rolling_start_min_length: float = 0.0
+    """... only on gear segments at least this long, m (0: every segment; a larger value makes shorter segments
+    turn the wheel at a standstill first)."""
     deviation_limit: float = 0.35
     """Lateral error that aborts the segment for a re-plan, m."""
     heading_deviation_limit: float = math.radians(12.0)

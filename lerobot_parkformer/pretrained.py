@@ -1,0 +1,36 @@
+"""Checkpoints that ship inside the package (small CPU-trained policies, for the README's main job).
+
+Each lives in ``lerobot_parkformer/pretrained/<name>/`` as a LeRobot ``pretrained_model`` directory (config,
+weights, processor files, ``train_config.json``) plus ``TRAINING.md`` (command, seed, data, budget) and
+``train.log`` (the lerobot-train log). Load one like any checkpoint::
+
+    from lerobot_parkformer.pretrained import embedded_checkpoint
+    path = embedded_checkpoint()          # pass to --policy.path / make_policy / the benchmark
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+PRETRAINED_DIR = Path(__file__).parent / "pretrained"
+DEFAULT_CHECKPOINT = "parkformer_bev_cpu"
+"""ParkFormer with ground-truth BEV perception, trained on the CPU recipe ``configs/parkformer_bev_cpu.json``."""
+
+
+def available_checkpoints() -> list[str]:
+    """Names of the embedded checkpoints."""
+    if not PRETRAINED_DIR.is_dir():
+        return []
+    return sorted(p.name for p in PRETRAINED_DIR.iterdir() if (p / "config.json").is_file())
+
+
+def embedded_checkpoint(name: str = DEFAULT_CHECKPOINT) -> Path:
+    """Directory of the embedded checkpoint ``name`` (a LeRobot ``pretrained_model`` dir)."""
+    path = PRETRAINED_DIR / name
+    missing = [f for f in ("config.json", "model.safetensors") if not (path / f).is_file()]
+    if missing:
+        raise FileNotFoundError(
+            f"Embedded checkpoint {name!r} is incomplete or absent at {path} (missing {missing}); "
+            f"available: {available_checkpoints()}"
+        )
+    return path
