@@ -144,6 +144,11 @@ class ParkformerConfig(PreTrainedConfig):
     temperature: float = 1.0
 
     # --- Losses -------------------------------------------------------------------------------------------
+    hold_loss_weight: float = 1.0
+    """Weight of the control loss on samples whose whole action chunk is a full brake (standing holds: yielding to a
+    pedestrian, the final stop, a gear change). In the expert data about 17 % of frames are such holds and 84 % of
+    the standstill frames are, so a cloned policy learns "stopped -> stay stopped" and never pulls away; a weight
+    below 1 rebalances the classes. 1 = plain cross-entropy (the paper)."""
     ped_loss_weight: float = 1.0
     """Weight of the pedestrian trajectory loss (needs observation.pedestrians_future in the batch)."""
     depth_loss_weight: float = 0.0

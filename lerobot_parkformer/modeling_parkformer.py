@@ -645,9 +645,19 @@ class ParkformerPolicy(PreTrainedPolicy):
         tokens = tok.encode(actions, batch.get(f"{ACTION}_is_pad"))
         logits = self.model.decoder(tokens[:, :-1], memory)
         target = tokens[:, 1:]
-        ctrl = F.cross_entropy(
-            logits.reshape(-1, tok.vocab_size), target.reshape(-1), ignore_index=tok.pad_id
-        )
+        per_token = F.cross_entropy(
+            logits.transpose(1, 2), target, ignore_index=tok.pad_id, reduction="none"
+        )  # (B, L)
+        keep = (target != tok.pad_id).float()
+        weight = keep
+        if cfg.hold_loss_weight != 1.0:
+            # Down-weight (or up-weight) whole samples whose chunk is a full-brake hold (see the config).
+            full_brake = actions[..., 0] <= float(tok.axis_values(0).min()) + 1e-6  # (B, T+1)
+            if f"{ACTION}_is_pad" in batch:
+                full_brake = full_brake | batch[f"{ACTION}_is_pad"].bool()
+            hold = full_brake.all(dim=1)
+            weight = keep * torch.where(hold, cfg.hold_loss_weight, 1.0)[:, None]
+        ctrl = (per_token * weight).sum() / weight.sum().clamp_min(1e-6)
         loss = ctrl
         info: dict[str, float] = {"ctrl_loss": ctrl.item()}
         with torch.no_grad():

@@ -214,3 +214,31 @@ def test_scheduler_preset_is_lerobots_cosine_with_warmup():
     assert (
         all(a >= b for a, b in zip(lrs[10:], lrs[11:], strict=False)) and lrs[-1] < 0.01 * peak
     )  # ... cosine to 0
+
+
+def test_hold_loss_weight_reweights_full_brake_chunks():
+    torch.manual_seed(0)
+    policy = _policy()
+    policy.eval()  # no dropout: the same batch gives the same loss
+    batch = synthetic_batch(3)
+    batch[ACTION][:2, :, 0] = -1.0  # samples 0 and 1: full brake over the whole chunk (holds)
+    batch[ACTION][2, :, 0] = 0.5
+    plain, _ = policy.forward(batch)
+    # The default weight (1) is the plain mean cross-entropy over the non-pad tokens.
+    memory, _ = policy.model.encode(batch, with_future=True)
+    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
+    logits = policy.model.decoder(tokens[:, :-1], memory)
+    ce = torch.nn.functional.cross_entropy(logits.transpose(1, 2), tokens[:, 1:])
+    torch.testing.assert_close(plain - policy.config.ped_loss_weight * _ped_loss(policy, batch), ce)
+    # Weight 0 leaves only the non-hold sample's tokens.
+    policy.config.hold_loss_weight = 0.0
+    only_moving, info = policy.forward(batch)
+    sample_ce = torch.nn.functional.cross_entropy(logits[2:].transpose(1, 2), tokens[2:, 1:])
+    torch.testing.assert_close(info["ctrl_loss"], sample_ce.item(), rtol=1e-5, atol=1e-5)
+
+
+def _ped_loss(policy, batch):
+    from lerobot_parkformer.pedestrian import trajectory_loss
+
+    _, aux = policy.model.encode(batch, with_future=True)
+    return trajectory_loss(aux["ped_pred"], batch[OBS_PEDESTRIANS_FUTURE].float(), aux["ped_present"])
