@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Train and benchmark the learned rows of the ablation table (docs/benchmark.md, "Results") on this machine.
 #
-#   bash bench/learned_rows.sh [STEPS] [OUT]      # default 900 steps x batch 64 per row, OUT=outputs/learned_rows
+#   bash bench/learned_rows.sh [STEPS] [OUT]      # default 1500 steps x batch 64 per row (the configs), OUT=outputs/learned_rows
 #
 # Every row uses the same camera-free BEV-GT dataset (record it first, about 7 minutes on 2 cores):
 #   parking-dataset record --repo-id lerobot_parkformer/parking_expert_bev --episodes 1200 --bev --no-cameras \
@@ -10,7 +10,7 @@
 # evaluated on the benchmark's quick protocol (48 held-out runs a scenario). Rows accumulate in OUT/benchmark.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-STEPS=${1:-900}
+STEPS=${1:-1500}
 OUT=${2:-outputs/learned_rows}
 export HF_HUB_OFFLINE=1
 mkdir -p "$OUT"

@@ -41,6 +41,6 @@ def test_demo_runs_the_embedded_checkpoint_in_both_scenarios(tmp_path: Path, cap
     for scenario in ("perpendicular", "parallel"):
         rows = table["scenarios"][scenario]["rows"]
         assert set(rows) == {"expert", "parkformer"}
-        assert rows["parkformer"]["metrics"]["n"] == 1
+        assert rows["parkformer"]["metrics"]["SR"]["n"] == 1
         assert Path(rows["parkformer"]["videos"][0]).is_file()
     assert "parkformer" in capsys.readouterr().out
