@@ -648,21 +648,20 @@ class ParkformerPolicy(PreTrainedPolicy):
         per_token = F.cross_entropy(
             logits.transpose(1, 2), target, ignore_index=tok.pad_id, reduction="none"
         )  # (B, L)
-        keep = (target != tok.pad_id).float()
-        weight = keep
+        keep = target != tok.pad_id
+        weight = keep.float()
         if cfg.hold_loss_weight != 1.0:
             # Down-weight (or up-weight) whole samples whose chunk is a full-brake hold (see the config).
             full_brake = actions[..., 0] <= float(tok.axis_values(0).min()) + 1e-6  # (B, T+1)
             if f"{ACTION}_is_pad" in batch:
                 full_brake = full_brake | batch[f"{ACTION}_is_pad"].bool()
             hold = full_brake.all(dim=1)
-            weight = keep * torch.where(hold, cfg.hold_loss_weight, 1.0)[:, None]
+            weight = keep.float() * torch.where(hold, cfg.hold_loss_weight, 1.0)[:, None]
         ctrl = (per_token * weight).sum() / weight.sum().clamp_min(1e-6)
         loss = ctrl
         info: dict[str, float] = {"ctrl_loss": ctrl.item()}
         with torch.no_grad():
             pred = logits.masked_fill(~tok.allowed, float("-inf")).argmax(-1)
-            keep = target != tok.pad_id
             info["token_acc"] = ((pred == target) & keep).sum().item() / max(int(keep.sum()), 1)
         if cfg.use_pedestrians and cfg.ped_loss_weight > 0 and OBS_PEDESTRIANS_FUTURE in batch:
             ped = trajectory_loss(aux["ped_pred"], batch[OBS_PEDESTRIANS_FUTURE].float(), aux["ped_present"])
