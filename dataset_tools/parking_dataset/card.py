@@ -13,6 +13,7 @@ from lerobot.datasets.utils import create_lerobot_dataset_card
 from gym_parking.action_bins import ActionBins
 
 from .metadata import DATASET_RELPATH, RIG_RELPATH
+from .settings import RETRY_SEED_STRIDE
 
 TAGS = ["parking", "autonomous-driving", "parkformer", "gym_parking", "pedestrians", "imitation-learning"]
 LICENSE = "apache-2.0"
@@ -76,23 +77,67 @@ def _expert_text(expert: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _provenance_text(info: dict[str, Any]) -> str:
+    """Who drove the episodes and which were kept."""
+    if "combined_from" in info:
+        parts = [f"`{c['repo_id']}` ({c['episodes']} episodes)" for c in info["combined_from"]]
+        return (
+            "Combined by `parking-dataset combine` from " + ", ".join(parts) + "; each episode record in "
+            "`meta/parking_episodes.json` names its `source`."
+        )
+    settings = info["settings"]
+    quality = settings["quality"]
+    per_scenario = info["expert"].get("kept_per_scenario", {})
+    if settings.get("driver") == "dagger":
+        return (
+            f"Scenarios: {per_scenario}. DAgger episodes: the policy checkpoint `{settings['dagger_policy']}` drove "
+            f"(the expert's own action was executed instead on a random {settings['dagger_expert_share']:.0%} of "
+            "the steps) and every frame's `action` is the scripted expert's label for that observation. Every "
+            "episode is kept, whatever its ending (the labels of a failed run are as valid)."
+        )
+    return (
+        f"Scenarios: {per_scenario}. Every episode was driven by the scripted expert (hybrid A* / Reeds-Shepp "
+        "planner and a tracker that yields to pedestrians) and kept only when it succeeded with a final position "
+        f"error below {quality['max_position_error']} m and an orientation error below "
+        f"{quality['max_orientation_error_deg']} deg (the paper's filter); rejected seeds are listed in "
+        "`meta/parking_episodes.json`."
+    )
+
+
+def _making_text(info: dict[str, Any]) -> str:
+    """The recorder's settings, seeds and the driver's figures (per source for a combined dataset)."""
+    if "combined_from" in info:
+        return "\n\n".join(
+            f"#### Source `{c['repo_id']}`\n\n" + _provenance_text(c) + "\n\n" + _making_text(c)
+            for c in info["combined_from"]
+        )
+    settings = info["settings"]
+    seeds = info.get("seeds") or {
+        "rule": f"episode i, attempt a -> seed base_seed + i + a * {RETRY_SEED_STRIDE}",
+        "base_seed": settings["seed"],
+    }
+    return f"""- generator: `parking-dataset record`, settings fingerprint `{info["settings_fingerprint"]}`; full
+  settings in `meta/parking_dataset.json`
+- target slots: split `{settings["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones)
+- pedestrians: up to {settings["max_pedestrians"]} per episode; seeds: {seeds["rule"]}, base seed
+  {seeds["base_seed"]}
+
+The driver's measured figures:
+
+{_expert_text(info["expert"])}"""
+
+
 def card_description(root: Path, repo_id: str, meta: LeRobotDatasetMetadata | None = None) -> str:
     """The markdown body of the card's "Dataset Description" section."""
     meta = meta or LeRobotDatasetMetadata(repo_id, root=root)
     info = json.loads((root / DATASET_RELPATH).read_text())
     rig = json.loads((root / RIG_RELPATH).read_text())
     bins = ActionBins.from_dataset_root(root)
-    settings = info["settings"]
-    quality = settings["quality"]
-    per_scenario = info["expert"].get("kept_per_scenario", {})
-    return f"""Expert demonstrations of **automated parking with moving pedestrians** in the `gym_parking` world (a pymunk 2D
+    return f"""Demonstrations of **automated parking with moving pedestrians** in the `gym_parking` world (a pymunk 2D
 world rendered by four surround perspective cameras), recorded for re-creating
 ParkFormer (Fu et al., code: https://github.com/little-snail-f/ParkFormer) as a LeRobot plugin.
-{meta.total_episodes} episodes, {meta.total_frames} frames at {meta.fps} Hz; scenarios: {per_scenario}.
-Every episode was driven by the scripted expert (hybrid A* / Reeds-Shepp planner and a tracker that yields to
-pedestrians) and kept only when it succeeded with a final position error below {quality["max_position_error"]} m and
-an orientation error below {quality["max_orientation_error_deg"]} deg (the paper's filter); rejected seeds are
-listed in `meta/parking_episodes.json`.
+{meta.total_episodes} episodes, {meta.total_frames} frames at {meta.fps} Hz.
+{_provenance_text(info)}
 
 ### Load it
 
@@ -132,15 +177,7 @@ action and decoding it back is exact; `ActionBins.from_dataset_root(root)` rebui
 
 ### How it was made
 
-- generator: `{info["generator"]}` version {info["generator_version"]} (`parking-dataset record`), settings
-  fingerprint `{info["settings_fingerprint"]}`; full settings in `meta/parking_dataset.json`
-- target slots: split `{info["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones)
-- pedestrians: up to {settings["max_pedestrians"]} per episode; seeds: {info["seeds"]["rule"]}, base seed
-  {info["seeds"]["base_seed"]}
-
-### The expert's measured figures
-
-{_expert_text(info["expert"])}
+{_making_text(info)}
 """
 
 

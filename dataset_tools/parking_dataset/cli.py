@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import math
 import os
 import sys
 from collections.abc import Sequence
@@ -149,6 +150,19 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="episodes per resumable segment (default: about 4 per worker, <= 40)",
     )
+    rec.add_argument(
+        "--dagger",
+        metavar="CHECKPOINT",
+        default=None,
+        help="DAgger: this policy checkpoint (a pretrained_model folder) drives and the expert labels every frame; "
+        "every episode is kept (the labels of a failed run are as valid), so the quality filter is off",
+    )
+    rec.add_argument(
+        "--dagger-expert-share",
+        type=float,
+        default=0.0,
+        help="with --dagger: probability per step that the expert's label is executed instead (default 0)",
+    )
     rec.add_argument("--driver", default="expert", help=argparse.SUPPRESS)  # 'module:callable', for tests
     rec.add_argument(
         "--overwrite", action="store_true", help="replace an existing dataset and discard interrupted shards"
@@ -169,6 +183,19 @@ def build_parser() -> argparse.ArgumentParser:
     push.add_argument("--private", action="store_true")
     push.add_argument("--branch", default=None)
     push.add_argument("--no-validate", action="store_true", help="publish without validating first")
+
+    comb = sub.add_parser(
+        "combine",
+        help="write several recorded datasets as one (e.g. expert demonstrations + DAgger episodes) for training",
+    )
+    _add_location(comb)
+    comb.add_argument(
+        "--sources",
+        nargs="+",
+        required=True,
+        help="source datasets in episode order: repo ids in LeRobot's cache or dataset folders",
+    )
+    comb.add_argument("--overwrite", action="store_true", help="replace an existing output dataset")
 
     info = sub.add_parser(
         "info", help="print what a dataset holds (episodes, frames, seeds, the expert's figures)"
@@ -203,10 +230,16 @@ def _cmd_record(args: argparse.Namespace) -> int:
         action_noise=args.action_noise,
         max_steps=args.max_steps,
         max_attempts=args.max_attempts,
-        quality=QualityFilter(
-            args.max_position_error, args.max_orientation_error, not args.no_require_success
+        quality=(
+            QualityFilter(math.inf, math.inf, False)
+            if args.dagger
+            else QualityFilter(
+                args.max_position_error, args.max_orientation_error, not args.no_require_success
+            )
         ),
-        driver=args.driver,
+        driver="dagger" if args.dagger else args.driver,
+        dagger_policy=str(Path(args.dagger).resolve()) if args.dagger else None,
+        dagger_expert_share=args.dagger_expert_share,
     )
     if args.push_to_hub:
         try:
@@ -215,8 +248,10 @@ def _cmd_record(args: argparse.Namespace) -> int:
             print(f"error: --push-to-hub cannot work: {err}", file=sys.stderr)
             return EXIT_PUBLISH
     try:
-        make_driver(settings.driver)  # fail before starting workers when the expert is missing
-    except ExpertUnavailableError as err:
+        make_driver(
+            settings.driver, settings.dagger_policy, settings.dagger_expert_share
+        )  # fail before starting workers when the expert is missing
+    except (ExpertUnavailableError, FileNotFoundError, ValueError) as err:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_USAGE
     options = RecordOptions(
@@ -298,6 +333,26 @@ def _cmd_push(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_combine(args: argparse.Namespace) -> int:
+    from .combine import CombineError, combine_datasets
+    from .record import resolve_root
+    from .validate import validate_dataset
+
+    sources = []
+    for src in args.sources:
+        path = Path(src).expanduser()
+        sources.append((path.name, path.resolve()) if path.is_dir() else (src, resolve_root(src, None)))
+    try:
+        root = combine_datasets(sources, args.repo_id, _root(args), overwrite=args.overwrite)
+    except (CombineError, FileExistsError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    report = validate_dataset(root)
+    print(f"Combined {len(sources)} datasets into {root}")
+    print(report.format())
+    return 0 if report.ok else EXIT_INVALID
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     from .metadata import DATASET_RELPATH
 
@@ -311,6 +366,10 @@ def _cmd_info(args: argparse.Namespace) -> int:
     print("features:", ", ".join(f"{k} {tuple(v['shape'])}" for k, v in info["features"].items()))
     if ours.is_file():
         data = json.loads(ours.read_text())
+        for src in data.get("combined_from", []):
+            print(f"combined from {src['repo_id']}: {src['episodes']} episodes ({src['root']})")
+        if "combined_from" in data:
+            return 0
         print(
             f"generator {data['generator_version']}, seeds: {data['seeds']['rule']} (base {data['seeds']['base_seed']})"
         )
@@ -326,7 +385,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     os.environ.setdefault("SVT_LOG", "1")
     quiet_libraries()
-    commands = {"record": _cmd_record, "validate": _cmd_validate, "push": _cmd_push, "info": _cmd_info}
+    commands = {
+        "record": _cmd_record,
+        "validate": _cmd_validate,
+        "push": _cmd_push,
+        "combine": _cmd_combine,
+        "info": _cmd_info,
+    }
     return commands[args.command](args)
 
 

@@ -13,14 +13,22 @@ from gym_parking.action_bins import DEFAULT_ACTION_BINS
 from .episode import Driver
 
 EXPERT = "expert"
+DAGGER = "dagger"
 
 
 class ExpertUnavailableError(RuntimeError):
     """The expert (``gym_parking.expert.expert.ParkingExpert``) cannot be imported."""
 
 
-def make_driver(name: str) -> Driver:
-    """Build the driver called ``name``: ``expert`` or ``package.module:callable`` (a class or factory)."""
+def make_driver(name: str, policy_path: str | None = None, expert_share: float = 0.0) -> Driver:
+    """Build the driver called ``name``: ``expert``, ``dagger`` (``policy_path`` drives, the expert labels; see
+    ``lerobot_parkformer.dagger``) or ``package.module:callable`` (a class or factory)."""
+    if name == DAGGER:
+        if policy_path is None:
+            raise ValueError("The dagger driver needs the policy checkpoint that drives (--dagger PATH)")
+        from lerobot_parkformer.dagger import DaggerDriver
+
+        return DaggerDriver(policy_path, expert_share)
     if name == EXPERT:
         try:
             from gym_parking.expert.expert import ParkingExpert

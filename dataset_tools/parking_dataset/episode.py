@@ -42,7 +42,12 @@ class Driver(Protocol):
         """Prepare for the episode the env was just reset to."""
 
     def act(self, obs: dict[str, Any]) -> np.ndarray:
-        """The (3,) control for this observation."""
+        """The (3,) control for this observation (what the frame records as its ``action``).
+
+        A driver may also have ``seed_episode(seed)`` (called before ``reset`` with the episode seed, for its own
+        random draws) and ``executed_action()`` (the control the env executes instead of the recorded one, e.g.
+        DAgger's policy action while the recorded one is the expert's label).
+        """
 
 
 def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
@@ -175,7 +180,10 @@ def rollout(
     what the frame records, so a recorded action tokenizes and decodes back exactly.
     """
     obs, info = env.reset(seed=seed)
+    if hasattr(driver, "seed_episode"):
+        driver.seed_episode(seed)
     driver.reset(env)
+    executed_of = getattr(driver, "executed_action", None)
     # The noise has its own generator seeded by the episode seed: the same seed gives the same episode.
     noise_rng = np.random.default_rng([int(seed), 0x5EED])
     noise = np.zeros(2)
@@ -212,12 +220,14 @@ def rollout(
         frame[ACTION] = action
         frames.append(frame)
         executed = action
+        if executed_of is not None:
+            executed = bins.snap(np.asarray(executed_of(), dtype=np.float64)).astype(np.float32)
         if settings.action_noise > 0.0:
             noise = NOISE_CORRELATION * noise + innovation * noise_rng.standard_normal(2)
-            executed = action.copy()
-            if action[0] > -1.0:
-                executed[0] = np.clip(action[0] + noise[0], -1.0, 1.0)
-            executed[1] = np.clip(action[1] + noise[1], -1.0, 1.0)
+            executed = executed.copy()
+            if executed[0] > -1.0:
+                executed[0] = np.clip(executed[0] + noise[0], -1.0, 1.0)
+            executed[1] = np.clip(executed[1] + noise[1], -1.0, 1.0)
         obs, _, terminated, truncated, info_end = env.step(executed)
         done = terminated or truncated
     future = pedestrian_future(np.stack(ped_xy), np.stack(ped_mask), np.stack(poses))

@@ -92,7 +92,12 @@ class RecordSettings:
     """Seeds tried per episode slot before the run gives up on the quality filter."""
     quality: QualityFilter = field(default_factory=QualityFilter)
     driver: str = "expert"
-    """Name of the driver (``expert`` for the real command; tests use their own scripted drivers)."""
+    """Name of the driver (``expert`` for the real command, ``dagger`` for policy-driven episodes labelled by the
+    expert; tests use their own scripted drivers)."""
+    dagger_policy: str | None = None
+    """With ``driver="dagger"``: the policy checkpoint (``pretrained_model`` folder) that drives."""
+    dagger_expert_share: float = 0.0
+    """With ``driver="dagger"``: probability per step that the env executes the expert's label instead."""
 
     def __post_init__(self) -> None:
         if self.episodes < 1:
@@ -113,6 +118,10 @@ class RecordSettings:
             )
         if not (0.0 <= self.action_noise <= 1.0) or not math.isfinite(self.action_noise):
             raise ValueError(f"action_noise must be in [0, 1], got {self.action_noise}")
+        if (self.driver == "dagger") != (self.dagger_policy is not None):
+            raise ValueError("driver='dagger' and dagger_policy (the checkpoint that drives) go together")
+        if not (0.0 <= self.dagger_expert_share <= 1.0):
+            raise ValueError(f"dagger_expert_share must be in [0, 1], got {self.dagger_expert_share}")
         if self.max_steps is not None and self.max_steps < 2:
             raise ValueError(
                 f"max_steps must be >= 2 (LeRobot needs 2 frames for stats), got {self.max_steps}"

@@ -133,7 +133,7 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
         # DROPS frames when its queue is full: the queue must hold a full episode.
         encoder_queue_maxsize=ENCODER_QUEUE_FRAMES,
     )
-    driver: Driver = make_driver(settings.driver)
+    driver: Driver = make_driver(settings.driver, settings.dagger_policy, settings.dagger_expert_share)
     envs: dict[str, ParkingEnv] = {}
     kept: list[dict[str, Any]] = []
     rejected: list[dict[str, Any]] = []

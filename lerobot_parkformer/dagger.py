@@ -1,0 +1,138 @@
+"""DAgger data: a trained policy drives, the expert labels every frame (Ross, Gordon and Bagnell, 2011).
+
+Behaviour cloning trains on the states the expert visits; a policy that drifts half a slot sideways reaches states
+the expert never showed it, and its errors compound (``docs/benchmark.md``, failure modes). DAgger records the
+states the *policy* visits, each labelled with what the expert would do there, and trains on the union of both
+datasets.
+
+The recorder (``parking-dataset record --dagger CHECKPOINT``) drives each episode with :class:`DaggerDriver`:
+
+- the frame's recorded ``action`` is the expert's label at that observation (:meth:`DaggerDriver.act`);
+- the env executes the policy's action, or with probability ``expert_share`` per step the expert's own (the
+  mixture policy of DAgger's first iterations), via :meth:`DaggerDriver.executed_action`;
+- the expert follows its plan with its lateral and heading feedback; once the car is further off than the
+  tracker's deviation limits the label is a full brake, and at a standstill the expert re-plans from where the car
+  is (up to :data:`DAGGER_MAX_REPLANS` times an episode), so the labels show how to recover.
+
+The mixing draw has its own generator seeded by the episode seed, and the policy runs on one CPU thread in
+inference mode, so the same seed and checkpoint give the same episode.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gym_parking.action_bins import DEFAULT_ACTION_BINS
+from gym_parking.expert.expert import ExpertConfig, ParkingExpert
+
+DAGGER_MAX_REPLANS = 12
+"""Re-plans the labelling expert may make per episode (the expert's own episodes allow 4): a drifting policy needs
+a fresh plan after every large deviation."""
+MIXING_SEED = 0xDA66E
+"""Second word of the mixing generator's seed (the first is the episode seed)."""
+
+
+class DaggerDriver:
+    """Driver for the recorder: a LeRobot policy checkpoint drives, :class:`ParkingExpert` labels.
+
+    Args:
+        policy_path: a ``pretrained_model`` folder (``config.json`` + ``model.safetensors`` + processors).
+        expert_share: probability, per step, that the env executes the expert's label instead of the policy's
+            action (0: the policy drives alone).
+        device: torch device of the policy (``cpu``; recorder workers are CPU processes).
+    """
+
+    def __init__(self, policy_path: str | Path, expert_share: float = 0.0, device: str = "cpu") -> None:
+        import torch
+
+        from lerobot_parkformer.benchmark.runner import load_policy
+
+        if not 0.0 <= expert_share <= 1.0:
+            raise ValueError(f"expert_share must be in [0, 1], got {expert_share}")
+        path = Path(policy_path)
+        if not (path / "config.json").is_file():
+            raise FileNotFoundError(
+                f"DAgger policy checkpoint {path} has no config.json (a pretrained_model folder?)"
+            )
+        # Recorder workers share the cores; one thread each is also what makes inference reproducible.
+        torch.set_num_threads(1)
+        self.expert = ParkingExpert(
+            replace(ExpertConfig(), max_replans=DAGGER_MAX_REPLANS), snap=DEFAULT_ACTION_BINS
+        )
+        self.loaded = load_policy(path, "perpendicular", device=device)
+        self.expert_share = float(expert_share)
+        self.rng = np.random.default_rng([0, MIXING_SEED])
+        self.task = ""
+        self._executed: np.ndarray | None = None
+        self.policy_steps = 0
+        """Steps of the current episode the policy's action was executed."""
+
+    # The recorder reads these after each episode (``parking_dataset.episode.DRIVER_STATS``).
+    @property
+    def plan_time(self) -> float:
+        return self.expert.plan_time
+
+    @property
+    def act_time(self) -> float:
+        return self.expert.act_time
+
+    @property
+    def replans(self) -> int:
+        return self.expert.replans
+
+    @property
+    def holds(self) -> int:
+        return self.expert.holds
+
+    def seed_episode(self, seed: int) -> None:
+        """Seed the per-step mixing draw with the episode seed (called by the recorder before ``reset``)."""
+        self.rng = np.random.default_rng([int(seed), MIXING_SEED])
+
+    def reset(self, env: Any) -> None:
+        """Plan the expert for the env's new episode and clear the policy's state."""
+        self.expert.reset(env)
+        self.loaded.policy.reset()
+        self.task = (env.unwrapped if hasattr(env, "unwrapped") else env).task_description
+        self._executed = None
+        self.policy_steps = 0
+
+    def act(self, obs: dict[str, Any]) -> np.ndarray:
+        """The expert's label for ``obs`` (what the frame records); also decides what the env executes."""
+        label = self.expert.act(obs)
+        # The policy runs every step, executed or not, so its own state (pedestrian history, action queue) is
+        # the one it would have driving alone.
+        proposed = self.policy_action(obs)
+        if self.rng.random() < self.expert_share:
+            self._executed = label
+        else:
+            self._executed = proposed
+            self.policy_steps += 1
+        return label
+
+    def executed_action(self) -> np.ndarray:
+        """The (3,) control the env executes for the observation last given to :meth:`act`."""
+        if self._executed is None:
+            raise RuntimeError("executed_action() before act()")
+        return self._executed
+
+    def policy_action(self, obs: dict[str, Any]) -> np.ndarray:
+        """The policy's (3,) control for one env observation, through the same processors as lerobot-eval."""
+        import torch
+        from lerobot.envs import preprocess_observation
+        from lerobot.utils.constants import ACTION
+
+        lp = self.loaded
+        batch = {k: (np.asarray(v)[None] if not isinstance(v, dict) else v) for k, v in obs.items()}
+        if "pixels" in obs:
+            batch["pixels"] = {name: np.asarray(img)[None] for name, img in obs["pixels"].items()}
+        observation = preprocess_observation(batch)
+        observation["task"] = [self.task]
+        observation = lp.preprocessor(lp.env_preprocessor(observation))
+        with torch.inference_mode():
+            action = lp.policy.select_action(observation)
+        action = lp.env_postprocessor({ACTION: lp.postprocessor(action)})[ACTION]
+        return action.to("cpu").numpy()[0].astype(np.float32)
