@@ -404,3 +404,26 @@ def test_rolling_start_cuts_standstill_braking(scenario: str) -> None:
     waiting, parked_waiting = _standstill_brake_frames(scenario, 3, rolling_start=False)
     assert parked and parked_waiting
     assert rolling < waiting, (rolling, waiting)
+
+
+def test_a_failed_replan_brakes_instead_of_crashing(monkeypatch) -> None:
+    """Off its path at a standstill the expert re-plans; when no path is found it must hold, not raise (a DAgger
+    policy can drive the car where the planner cannot leave)."""
+    from gym_parking.expert.controller import TrackerOutput
+
+    env = gym.make("gym_parking/Perpendicular-v0", use_cameras=False, render_mode=None)
+    obs, _ = env.reset(seed=4)
+    expert = ParkingExpert(snap=True)
+    expert.reset(env)
+    monkeypatch.setattr(expert.tracker, "step", lambda *a, **k: TrackerOutput(0.5, 0.0, False, False, True))
+
+    def no_path(rear) -> bool:
+        expert.tracker = None
+        return False
+
+    monkeypatch.setattr(expert, "_plan_from", no_path)
+    action = expert.act(obs)
+    assert expert.replans == 1 and expert.tracker is None
+    assert action[0] == -1.0
+    assert expert.act(obs)[0] == -1.0  # and keeps holding
+    env.close()

@@ -234,6 +234,10 @@ class ParkingExpert:
                 if path is not None:
                     self.tracker = PathTracker(path, self.params, self.config.tracker)
                     out = self.tracker.step(rear, speed, steer, gear, hurry)
+        if self.tracker is None:
+            # A re-plan found no path (the car is somewhere the planner cannot leave, e.g. after a policy drove it
+            # there): stand still with the wheel where it is.
+            return np.array([-1.0, steer / p.max_steer, float(gear)], dtype=np.float32)
         pedal = out.pedal
         if not self.tracker.finished:
             swept, times = self._swept(rear, speed)
