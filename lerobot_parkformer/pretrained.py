@@ -13,8 +13,9 @@ from __future__ import annotations
 from pathlib import Path
 
 PRETRAINED_DIR = Path(__file__).parent / "pretrained"
-DEFAULT_CHECKPOINT = "parkformer_bev_cpu"
-"""ParkFormer with ground-truth BEV perception, trained on the CPU recipe ``configs/parkformer_bev_cpu.json``."""
+DEFAULT_CHECKPOINT = "parkformer_bev_dagger1_cpu"
+"""ParkFormer with ground-truth BEV perception: ``parkformer_bev_cpu`` (the CPU recipe
+``configs/parkformer_bev_cpu.json``) after one DAgger round (``configs/parkformer_bev_dagger_cpu.json``)."""
 
 
 def available_checkpoints() -> list[str]:
