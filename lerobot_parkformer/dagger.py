@@ -125,11 +125,10 @@ class DaggerDriver:
         from lerobot.envs import preprocess_observation
         from lerobot.utils.constants import ACTION
 
+        from lerobot_parkformer.benchmark.runner import _stack_obs
+
         lp = self.loaded
-        batch = {k: (np.asarray(v)[None] if not isinstance(v, dict) else v) for k, v in obs.items()}
-        if "pixels" in obs:
-            batch["pixels"] = {name: np.asarray(img)[None] for name, img in obs["pixels"].items()}
-        observation = preprocess_observation(batch)
+        observation = preprocess_observation(_stack_obs([obs]))  # a batch of one, as the benchmark builds it
         observation["task"] = [self.task]
         observation = lp.preprocessor(lp.env_preprocessor(observation))
         with torch.inference_mode():

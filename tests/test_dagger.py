@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import shutil
@@ -108,7 +109,7 @@ def two_datasets(tmp_path_factory) -> tuple[Path, Path]:
     a = base / "expert"
     record_dataset(expert, RecordOptions(repo_id="test/expert", root=a, workers=0, progress=False))
     b = base / "dagger"
-    dagger = RecordSettings(**{**_settings(0.0).__dict__, "episodes": 2, "max_steps": 12, "seed": 100})
+    dagger = dataclasses.replace(_settings(0.0), episodes=2, max_steps=12, seed=100)
     record_dataset(dagger, RecordOptions(repo_id="test/dagger", root=b, workers=0, progress=False))
     return a, b
 
