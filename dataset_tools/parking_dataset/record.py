@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing as mp
+import os
 import queue
 import shutil
 import threading
@@ -275,7 +276,10 @@ def _run_segments(
     q = ctx.Queue()
     progress.listen(q)
     pool = ProcessPoolExecutor(
-        max_workers=min(options.workers, len(jobs)), mp_context=ctx, initializer=init_worker, initargs=(q,)
+        max_workers=min(options.workers, len(jobs)),
+        mp_context=ctx,
+        initializer=init_worker,
+        initargs=(q, os.getpid()),
     )
     futures = {pool.submit(record_segment, job): job for job in jobs}
     try:

@@ -49,10 +49,19 @@ def quiet_libraries() -> None:
         logging.getLogger(name).setLevel(logging.WARNING)
 
 
-def init_worker(queue: Any) -> None:
-    """Process-pool initializer: remember where to report progress; keep each worker on one core."""
+def init_worker(queue: Any, parent_pid: int | None = None) -> None:
+    """Process-pool initializer: remember where to report progress; keep each worker on one core.
+
+    ``parent_pid``: set in a pool's worker processes (not when the recorder records in its own process): the
+    recorder's pid; the worker exits when that process is gone.
+    """
     global _progress_queue
     _progress_queue = queue
+    if parent_pid is not None:
+        # Do not outlive the recorder that started us (see exit_with_parent).
+        from lerobot_parkformer.procutil import exit_with_parent
+
+        exit_with_parent(parent_pid)
     quiet_libraries()
     # Two workers on two cores: nested thread pools (OpenCV in the renderer, torch) only add contention.
     import cv2

@@ -163,8 +163,12 @@ def _expert_task_full(args: tuple) -> RunRecord:
     return run_expert_one(run, env_kwargs, expert_kwargs, video_path)
 
 
-def _worker_init() -> None:
+def _worker_init(parent_pid: int | None = None) -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
+    if parent_pid is not None:  # a pool worker: do not outlive the benchmark (see exit_with_parent)
+        from lerobot_parkformer.procutil import exit_with_parent
+
+        exit_with_parent(parent_pid)
     try:
         import cv2
 
@@ -194,7 +198,7 @@ def run_expert(
                 progress(i + 1, len(tasks), rec)
         return out
     ctx = mp.get_context("forkserver")
-    with ctx.Pool(workers, initializer=_worker_init) as pool:
+    with ctx.Pool(workers, initializer=_worker_init, initargs=(os.getpid(),)) as pool:
         for i, rec in enumerate(pool.imap(_expert_task_full, tasks, chunksize=1)):
             out.append(rec)
             if progress:
