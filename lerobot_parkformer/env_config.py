@@ -16,6 +16,7 @@ from lerobot.envs.configs import EnvConfig
 from lerobot.utils.constants import ACTION, OBS_IMAGES, OBS_STATE
 
 from gym_parking.features import (
+    BEV_GT_SPEC,
     MAX_PEDESTRIANS,
     OBS_BEV,
     OBS_GOAL,
@@ -46,8 +47,11 @@ class ParkingEnvConfig(EnvConfig):
     """Target slots drawn at reset: ``eval`` (odd slots, held out from training), ``train`` (even) or ``all``."""
     bev: bool = False
     """Also return the ground-truth BEV raster (needed by a policy trained with ``perception=bev_gt``)."""
-    bev_range: float = 10.0
-    bev_resolution: float = 0.1
+    bev_range: float = BEV_GT_SPEC.x_max
+    """Half extent (m) of the BEV raster; with ``bev_resolution`` the recorder's grid by default
+    (``gym_parking.features.BEV_GT_SPEC``: 64 x 64 over [-10, 10] m), so a policy trained on a recorded dataset gets
+    the raster it was trained on."""
+    bev_resolution: float = BEV_GT_SPEC.resolution
     depth: bool = False
     render_mode: str = "rgb_array"
     render_size: int = 512

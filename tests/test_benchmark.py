@@ -367,3 +367,40 @@ def test_lerobot_eval_cli_on_a_checkpoint(tiny_checkpoint: Path, tmp_path: Path)
     assert "--env.image_size=64" in out["command"]
     assert out["n_episodes"] == 1 and len(out["successes"]) == 1
     assert out["video_paths"] and Path(out["video_paths"][0]).exists()
+
+
+def test_env_config_for_a_policy_that_does_not_name_its_bev_grid(tmp_path) -> None:
+    # ACT trained on a dataset with the raster: only the input feature's shape says the grid.
+    from gym_parking.features import BEV_GT_SPEC
+    from lerobot_parkformer.benchmark.runner import env_config_for
+
+    feats = {
+        "observation.images.front": {"type": "VISUAL", "shape": [3, 96, 96]},
+        "observation.bev": {"type": "STATE", "shape": [32, 32]},
+    }
+    (tmp_path / "config.json").write_text(json.dumps({"type": "act", "input_features": feats}))
+    cfg = env_config_for(tmp_path, "parallel")
+    assert cfg.bev and cfg.image_size == 96
+    assert cfg.features["bev"].shape[-2:] == (32, 32)
+    feats["observation.bev"]["shape"] = list(BEV_GT_SPEC.shape)
+    (tmp_path / "config.json").write_text(json.dumps({"type": "act", "input_features": feats}))
+    assert env_config_for(tmp_path, "parallel").features["bev"].shape[-2:] == BEV_GT_SPEC.shape
+
+
+def test_select_rows_keeps_the_filmed_rows_only() -> None:
+    import torch
+
+    from lerobot_parkformer.benchmark.runner import _select_rows
+
+    obs = {"observation.state": torch.arange(12.0).reshape(4, 3), "task": ["a", "b", "c", "d"], "scalar": 1.0}
+    out = _select_rows(obs, [1, 3])
+    assert out["observation.state"].tolist() == [[3.0, 4.0, 5.0], [9.0, 10.0, 11.0]]
+    assert out["task"] == ["b", "d"] and out["scalar"] == 1.0
+
+
+def test_lerobot_env_config_defaults_to_the_recorded_bev_grid() -> None:
+    from gym_parking.features import BEV_GT_SPEC
+    from lerobot_parkformer.env_config import ParkingEnvConfig
+
+    cfg = ParkingEnvConfig(bev=True)
+    assert cfg.features["bev"].shape[-2:] == BEV_GT_SPEC.shape

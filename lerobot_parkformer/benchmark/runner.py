@@ -222,6 +222,7 @@ def env_config_for(policy_path: str | Path, scenario: str, **overrides):
     """The ``parking`` EnvConfig a checkpoint was trained with (its train_config.json ``env`` block, if any),
     for ``scenario``, with the eval split; else the defaults with the image size and BEV the policy's inputs need.
     """
+    from gym_parking.features import BEV_GT_SPEC
     from lerobot_parkformer.env_config import ParkingEnvConfig
 
     fields = {}
@@ -249,6 +250,11 @@ def env_config_for(policy_path: str | Path, scenario: str, **overrides):
                     fields["bev_range"] = float(pc["bev_x_max"])
                 if "bev_resolution" not in fields and pc.get("bev_resolution") is not None:
                     fields["bev_resolution"] = float(pc["bev_resolution"])
+                if "bev_resolution" not in fields and ft.get("shape"):
+                    # A policy that does not name its grid (ACT trained on a dataset with the raster): the
+                    # grid of its input feature, which always spans the default extent (gym_parking.features).
+                    extent = 2.0 * fields.get("bev_range", BEV_GT_SPEC.x_max)
+                    fields["bev_resolution"] = extent / int(ft["shape"][-1])
     fields["slot_split"] = "all"  # the protocol names each run's slot itself
     fields.update(overrides)
     return ParkingEnvConfig(task=GYM_TASKS[scenario], **fields)
@@ -350,14 +356,17 @@ def run_policy(
                 action_np = action.to("cpu").numpy()
                 dt_ms = 1000.0 * (time.perf_counter() - t0)
                 assert action_np.ndim == 2, "Action dimensions should be (batch, action_dim)"
-                if vids:
-                    extra = _explain(lp, observation)
+                if (
+                    vids
+                ):  # pictures: explain only the rows that are filmed (a whole batch costs ACT a chunk each)
+                    filmed = sorted(vids)
+                    extra = _explain(lp, _select_rows(observation, filmed))
                 for j, env in enumerate(benvs):
                     if not active[j]:
                         continue
                     lat[j].append(dt_ms)
                     if j in vids:
-                        vids[j].frame_before_step(env, lp, extra, j, action_np[j])
+                        vids[j].frame_before_step(env, lp, extra, filmed.index(j), action_np[j])
                     o, _, term, trunc, inf = env.step(action_np[j])
                     steps[j] += 1
                     obs_list[j] = o
@@ -386,6 +395,19 @@ def run_policy(
         for env in envs:
             env.close()
     return [r for r in records if r is not None]
+
+
+def _select_rows(observation: dict, rows: list[int]) -> dict:
+    """The batch rows ``rows`` of a preprocessed observation (tensors / arrays along dim 0, lists by item)."""
+    out: dict[str, Any] = {}
+    for key, val in observation.items():
+        if hasattr(val, "shape") and len(val.shape) > 0:
+            out[key] = val[rows]
+        elif isinstance(val, list):
+            out[key] = [val[i] for i in rows]
+        else:
+            out[key] = val
+    return out
 
 
 def _explain(lp: LoadedPolicy, observation: dict) -> dict:
