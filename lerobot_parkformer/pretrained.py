@@ -13,9 +13,10 @@ from __future__ import annotations
 from pathlib import Path
 
 PRETRAINED_DIR = Path(__file__).parent / "pretrained"
-DEFAULT_CHECKPOINT = "parkformer_bev_dagger1_cpu"
+DEFAULT_CHECKPOINT = "parkformer_bev_dagger3_cpu"
 """ParkFormer with ground-truth BEV perception: ``parkformer_bev_cpu`` (the CPU recipe
-``configs/parkformer_bev_cpu.json``) after one DAgger round (``configs/parkformer_bev_dagger_cpu.json``)."""
+``configs/parkformer_bev_cpu.json``) after three DAgger rounds (``configs/parkformer_bev_dagger_cpu.json``,
+``bench/dagger_round.sh``). ``parkformer_bev_dagger1_cpu`` (after one round) still ships."""
 
 
 def available_checkpoints() -> list[str]:
