@@ -341,6 +341,8 @@ def run_policy(
             steps = [0] * len(batch)
             lat: list[list[float]] = [[] for _ in batch]
             vids = {j: _VideoState(video_runs[ri]) for j, ri in enumerate(batch) if ri in video_runs}
+            # Pictures explain only the filmed rows (a whole batch would cost ACT a chunk per env and step).
+            filmed = sorted(vids)
             for j, vs in vids.items():
                 vs.capture_world(benvs[j])
             for _step in range(max_steps):
@@ -356,10 +358,7 @@ def run_policy(
                 action_np = action.to("cpu").numpy()
                 dt_ms = 1000.0 * (time.perf_counter() - t0)
                 assert action_np.ndim == 2, "Action dimensions should be (batch, action_dim)"
-                if (
-                    vids
-                ):  # pictures: explain only the rows that are filmed (a whole batch costs ACT a chunk each)
-                    filmed = sorted(vids)
+                if vids:
                     extra = _explain(lp, _select_rows(observation, filmed))
                 for j, env in enumerate(benvs):
                     if not active[j]:
