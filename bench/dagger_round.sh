@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # One DAgger round for the GT-BEV ParkFormer (docs/benchmark.md, "Results (session 3)" and "(session 4)"):
 #
-#   bash bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT]
+#   bash bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT] [LR] [EPISODES]
 #
-# 1. the policy CHECKPOINT drives 600 train-split episodes (seeds 4000 + 1000 * ROUND onwards), a share
+# 1. the policy CHECKPOINT drives EPISODES (default 600) train-split episodes (seeds 4000 + 1000 * ROUND onwards), a share
 #    EXPERT_SHARE of the steps executed by the expert, every frame labelled by the expert
 #    (parking-dataset record --dagger) -> lerobot_parkformer/parking_dagger<ROUND>_bev;
 # 2. the expert dataset lerobot_parkformer/parking_expert_bev (record it first, see docs/dataset.md) and the DAgger
-#    datasets of rounds 1..ROUND are combined into lerobot_parkformer/parking_expert_dagger<ROUND>_bev;
-# 3. CHECKPOINT is fine-tuned on the combination for STEPS steps x 64 (configs/parkformer_bev_dagger_cpu.json);
+#    datasets of rounds 1..ROUND (or of the rounds listed in $DAGGER_ROUNDS, e.g. DAGGER_ROUNDS="4") are combined
+#    into lerobot_parkformer/parking_expert_dagger<ROUND>_bev;
+# 3. CHECKPOINT is fine-tuned on the combination for STEPS steps x 64 (configs/parkformer_bev_dagger_cpu.json) at
+#    the peak learning rate LR (default: the checkpoint's own, 5e-4 for the shipped ones; warm-up 200 steps, then
+#    cosine decay to zero at STEPS);
 # 4. the result is evaluated on the benchmark's quick protocol.
 # The shipped rounds: 1 = parkformer_bev_cpu, share 0.5, 1000 steps (-> parkformer_bev_dagger1_cpu);
 # 2 = parkformer_bev_dagger1_cpu, 0.5, 700; 3 = the round-2 result, 0.3, 1500 (-> parkformer_bev_dagger3_cpu).
@@ -16,21 +19,27 @@
 # outputs/dagger<ROUND>).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ROUND=${1:?usage: bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT]}
-CKPT=${2:?usage: bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT]}
+USAGE="usage: bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT] [LR] [EPISODES]"
+ROUND=${1:?$USAGE}
+CKPT=${2:?$USAGE}
 SHARE=${3:-0.5}
 STEPS=${4:-1000}
 OUT=${5:-outputs/dagger$ROUND}
+LR=${6:-}
+EPISODES=${7:-600}
 export HF_HUB_OFFLINE=1
 SOURCES=(lerobot_parkformer/parking_expert_bev)
-for ((r = 1; r <= ROUND; r++)); do SOURCES+=("lerobot_parkformer/parking_dagger${r}_bev"); done
+ROUNDS=${DAGGER_ROUNDS:-$(seq -s ' ' 1 "$ROUND")}
+for r in $ROUNDS; do SOURCES+=("lerobot_parkformer/parking_dagger${r}_bev"); done
+LR_ARGS=()
+if [[ -n "$LR" ]]; then LR_ARGS=(--policy.optimizer_lr="$LR"); fi
 mkdir -p "$OUT"
-.venv/bin/parking-dataset record --repo-id "lerobot_parkformer/parking_dagger${ROUND}_bev" --episodes 600 --bev \
+.venv/bin/parking-dataset record --repo-id "lerobot_parkformer/parking_dagger${ROUND}_bev" --episodes "$EPISODES" --bev \
   --no-cameras --seed $((4000 + 1000 * ROUND)) --dagger "$CKPT" --dagger-expert-share "$SHARE" --no-progress
 .venv/bin/parking-dataset combine --repo-id "lerobot_parkformer/parking_expert_dagger${ROUND}_bev" --overwrite \
   --sources "${SOURCES[@]}"
 rm -rf "$OUT/train"
-.venv/bin/lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json --policy.path="$CKPT" \
+.venv/bin/lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json --policy.path="$CKPT" "${LR_ARGS[@]}" \
   --dataset.repo_id="lerobot_parkformer/parking_expert_dagger${ROUND}_bev" --steps="$STEPS" --save_freq="$STEPS" \
   --output_dir="$OUT/train" --seed=1000 > "$OUT/train.log" 2>&1
 .venv/bin/parking-benchmark --policy "parkformer_bev_dagger${ROUND}=$OUT/train/checkpoints/last/pretrained_model" \
