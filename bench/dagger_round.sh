@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One DAgger round for the GT-BEV ParkFormer (docs/benchmark.md, "Results (session 3)" and "(session 4)"):
 #
-#   bash bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT] [LR] [EPISODES]
+#   bash bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT] [LR] [EPISODES] [HOLD_WEIGHT]
 #
 # 1. the policy CHECKPOINT drives EPISODES (default 600) train-split episodes (seeds 4000 + 1000 * ROUND onwards), a share
 #    EXPERT_SHARE of the steps executed by the expert, every frame labelled by the expert
@@ -11,7 +11,8 @@
 #    into lerobot_parkformer/parking_expert_dagger<ROUND>_bev;
 # 3. CHECKPOINT is fine-tuned on the combination for STEPS steps x 64 (configs/parkformer_bev_dagger_cpu.json) at
 #    the peak learning rate LR (default: the checkpoint's own, 5e-4 for the shipped ones; warm-up 200 steps, then
-#    cosine decay to zero at STEPS);
+#    cosine decay to zero at STEPS) and the hold-sample loss weight HOLD_WEIGHT (default: the checkpoint's, 0.2
+#    for rounds 0-3; round 4 used 1.0, see lerobot_parkformer/pretrained/parkformer_bev_dagger4_cpu/TRAINING.md);
 # 4. the result is evaluated on the benchmark's quick protocol.
 # The shipped rounds: 1 = parkformer_bev_cpu, share 0.5, 1000 steps (-> parkformer_bev_dagger1_cpu);
 # 2 = parkformer_bev_dagger1_cpu, 0.5, 700; 3 = the round-2 result, 0.3, 1500 (-> parkformer_bev_dagger3_cpu).
@@ -19,7 +20,7 @@
 # outputs/dagger<ROUND>).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-USAGE="usage: bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT] [LR] [EPISODES]"
+USAGE="usage: bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT] [LR] [EPISODES] [HOLD_WEIGHT]"
 ROUND=${1:?$USAGE}
 CKPT=${2:?$USAGE}
 SHARE=${3:-0.5}
@@ -27,19 +28,21 @@ STEPS=${4:-1000}
 OUT=${5:-outputs/dagger$ROUND}
 LR=${6:-}
 EPISODES=${7:-600}
+HOLD=${8:-}
 export HF_HUB_OFFLINE=1
 SOURCES=(lerobot_parkformer/parking_expert_bev)
 ROUNDS=${DAGGER_ROUNDS:-$(seq -s ' ' 1 "$ROUND")}
 for r in $ROUNDS; do SOURCES+=("lerobot_parkformer/parking_dagger${r}_bev"); done
-LR_ARGS=()
-if [[ -n "$LR" ]]; then LR_ARGS=(--policy.optimizer_lr="$LR"); fi
+TRAIN_ARGS=()
+if [[ -n "$LR" ]]; then TRAIN_ARGS+=(--policy.optimizer_lr="$LR"); fi
+if [[ -n "$HOLD" ]]; then TRAIN_ARGS+=(--policy.hold_loss_weight="$HOLD"); fi
 mkdir -p "$OUT"
 .venv/bin/parking-dataset record --repo-id "lerobot_parkformer/parking_dagger${ROUND}_bev" --episodes "$EPISODES" --bev \
   --no-cameras --seed $((4000 + 1000 * ROUND)) --dagger "$CKPT" --dagger-expert-share "$SHARE" --no-progress
 .venv/bin/parking-dataset combine --repo-id "lerobot_parkformer/parking_expert_dagger${ROUND}_bev" --overwrite \
   --sources "${SOURCES[@]}"
 rm -rf "$OUT/train"
-.venv/bin/lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json --policy.path="$CKPT" "${LR_ARGS[@]}" \
+.venv/bin/lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json --policy.path="$CKPT" "${TRAIN_ARGS[@]}" \
   --dataset.repo_id="lerobot_parkformer/parking_expert_dagger${ROUND}_bev" --steps="$STEPS" --save_freq="$STEPS" \
   --output_dir="$OUT/train" --seed=1000 > "$OUT/train.log" 2>&1
 .venv/bin/parking-benchmark --policy "parkformer_bev_dagger${ROUND}=$OUT/train/checkpoints/last/pretrained_model" \

@@ -13,10 +13,11 @@ from __future__ import annotations
 from pathlib import Path
 
 PRETRAINED_DIR = Path(__file__).parent / "pretrained"
-DEFAULT_CHECKPOINT = "parkformer_bev_dagger3_cpu"
+DEFAULT_CHECKPOINT = "parkformer_bev_dagger4_cpu"
 """ParkFormer with ground-truth BEV perception: ``parkformer_bev_cpu`` (the CPU recipe
-``configs/parkformer_bev_cpu.json``) after three DAgger rounds (``configs/parkformer_bev_dagger_cpu.json``,
-``bench/dagger_round.sh``). ``parkformer_bev_dagger1_cpu`` (after one round) still ships."""
+``configs/parkformer_bev_cpu.json``) after four DAgger rounds (``configs/parkformer_bev_dagger_cpu.json``,
+``bench/dagger_round.sh``; the fourth with plain cross-entropy on standing holds). ``parkformer_bev_dagger1_cpu`` and
+``parkformer_bev_dagger3_cpu`` (after one and three rounds) still ship."""
 
 
 def available_checkpoints() -> list[str]:
