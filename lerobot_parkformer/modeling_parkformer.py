@@ -542,8 +542,14 @@ class ParkformerPolicy(PreTrainedPolicy):
         cfg = self.config
         for key in cfg.required_input_keys():
             if key not in batch:
+                # The one a user hits first: lerobot-eval of a bev_gt checkpoint without the env's raster.
+                hint = (
+                    " (a perception=bev_gt policy needs the env's GT BEV: lerobot-eval ... --env.bev=true)"
+                    if key == OBS_BEV
+                    else ""
+                )
                 raise ValueError(
-                    f"ParkFormer input feature '{key}' is missing from the batch (keys: {sorted(batch)})"
+                    f"ParkFormer input feature '{key}' is missing from the batch (keys: {sorted(batch)}){hint}"
                 )
         b = batch[OBS_GOAL].shape[0] if batch[OBS_GOAL].ndim else 0
 

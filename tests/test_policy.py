@@ -150,7 +150,7 @@ def test_invalid_batches_name_the_feature():
         policy.select_action({**obs, "observation.images.front": torch.zeros(2, 3, 32, 32)})
     with pytest.raises(ValueError, match=r"observation\.state"):
         policy.select_action({k: v for k, v in obs.items() if k != OBS_STATE})
-    with pytest.raises(ValueError, match=r"observation\.bev"):
+    with pytest.raises(ValueError, match=r"observation\.bev.*--env\.bev=true"):
         _policy(perception="bev_gt").select_action({k: v for k, v in obs.items() if k != OBS_BEV})
     # Without pedestrians the feature is not needed.
     _policy(use_pedestrians=False).select_action({k: v for k, v in obs.items() if k != OBS_PEDESTRIANS})
