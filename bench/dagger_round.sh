@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One DAgger round for the GT-BEV ParkFormer (docs/benchmark.md, "Results (session 3)" and "(session 4)"):
+# One DAgger round for the GT-BEV ParkFormer (docs/benchmark.md, "Results (session 3)" to "(session 5)"):
 #
 #   bash bench/dagger_round.sh ROUND CHECKPOINT [EXPERT_SHARE] [STEPS] [OUT] [LR] [EPISODES] [HOLD_WEIGHT]
 #
@@ -15,7 +15,9 @@
 #    for rounds 0-3; round 4 used 1.0, see lerobot_parkformer/pretrained/parkformer_bev_dagger4_cpu/TRAINING.md);
 # 4. the result is evaluated on the benchmark's quick protocol.
 # The shipped rounds: 1 = parkformer_bev_cpu, share 0.5, 1000 steps (-> parkformer_bev_dagger1_cpu);
-# 2 = parkformer_bev_dagger1_cpu, 0.5, 700; 3 = the round-2 result, 0.3, 1500 (-> parkformer_bev_dagger3_cpu).
+# 2 = parkformer_bev_dagger1_cpu, 0.5, 700; 3 = the round-2 result, 0.3, 1500 (-> parkformer_bev_dagger3_cpu);
+# 4 = parkformer_bev_dagger3_cpu, 0.3, 1000, lr 1e-4, 900 episodes, hold weight 1.0, DAGGER_ROUNDS="4"
+#     (-> parkformer_bev_dagger4_cpu).
 # Datasets go to $HF_LEROBOT_HOME (LeRobot's cache), training output and the table to OUT (default
 # outputs/dagger<ROUND>).
 set -euo pipefail
