@@ -149,6 +149,13 @@ class ParkformerConfig(PreTrainedConfig):
     pedestrian, the final stop, a gear change). In the expert data about 17 % of frames are such holds and 84 % of
     the standstill frames are, so a cloned policy learns "stopped -> stay stopped" and never pulls away; a weight
     below 1 rebalances the classes. 1 = plain cross-entropy (the paper)."""
+    yield_loss_weight: float = 1.0
+    """Weight of the control loss on samples whose first target action is a full brake while a pedestrian is within
+    ``yield_radius_m`` of the ego centre (the frames where the expert yields; multiplies ``hold_loss_weight``).
+    Such frames are under 1 % of the expert data, and a probe of the round-4 checkpoint showed its brake decisions
+    hardly change when the pedestrians are removed from its input (``docs/benchmark.md``, session 6). 1 = off."""
+    yield_radius_m: float = 6.0
+    """Pedestrian distance (m, ego centre to pedestrian centre) below which a full brake counts as yielding."""
     ped_loss_weight: float = 1.0
     """Weight of the pedestrian trajectory loss (needs observation.pedestrians_future in the batch)."""
     depth_loss_weight: float = 0.0
@@ -207,6 +214,11 @@ class ParkformerConfig(PreTrainedConfig):
             )
         if len(self.backbone_channels) != 3:
             raise ValueError(f"backbone_channels needs 3 stage widths, got {self.backbone_channels}")
+        for name in ("hold_loss_weight", "yield_loss_weight"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
+        if self.yield_radius_m <= 0:
+            raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:
             raise ValueError(f"temperature must be > 0, got {self.temperature}")
         self.action_bins  # noqa: B018  (validates the bin lists)

@@ -637,6 +637,31 @@ class ParkformerPolicy(PreTrainedPolicy):
         }
 
     # --- training ----------------------------------------------------------------------------------------
+    def _sample_weights(self, batch: dict[str, Tensor], actions: Tensor) -> Tensor:
+        """Per-sample weight (B,) of the control loss: ``hold_loss_weight`` x ``yield_loss_weight`` (see the config).
+
+        actions: (B, T+1, 3) the target chunk in env units.
+        """
+        cfg = self.config
+        weight = actions.new_ones(actions.shape[0])
+        if cfg.hold_loss_weight == 1.0 and cfg.yield_loss_weight == 1.0:
+            return weight
+        brake = actions[..., 0] <= float(self.model.tokenizer.axis_values(0).min()) + 1e-6  # (B, T+1)
+        if cfg.hold_loss_weight != 1.0:
+            # Whole chunks of full brake (padding counts as brake: an episode's final stop).
+            full_brake = brake
+            if f"{ACTION}_is_pad" in batch:
+                full_brake = full_brake | batch[f"{ACTION}_is_pad"].bool()
+            weight = torch.where(full_brake.all(dim=1), weight * cfg.hold_loss_weight, weight)
+        if cfg.yield_loss_weight != 1.0 and OBS_PEDESTRIANS in batch:
+            # A full brake now with a pedestrian close: the frames where the expert yields (a proxy; the data
+            # does not say why the expert brakes).
+            now = batch[OBS_PEDESTRIANS][:, :, -1].float()  # (B, K, 7) current row, ego frame
+            dist = torch.linalg.vector_norm(now[..., :2], dim=-1)
+            close = ((now[..., PED_FEATURES - 1] > 0.5) & (dist < cfg.yield_radius_m)).any(dim=1)  # (B,)
+            weight = torch.where(close & brake[:, 0], weight * cfg.yield_loss_weight, weight)
+        return weight
+
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict[str, float]]:
         """Training loss: control CE + weighted pedestrian / depth / BEV-segmentation losses."""
         cfg = self.config
@@ -655,14 +680,8 @@ class ParkformerPolicy(PreTrainedPolicy):
             logits.transpose(1, 2), target, ignore_index=tok.pad_id, reduction="none"
         )  # (B, L)
         keep = target != tok.pad_id
-        weight = keep.float()
-        if cfg.hold_loss_weight != 1.0:
-            # Down-weight (or up-weight) whole samples whose chunk is a full-brake hold (see the config).
-            full_brake = actions[..., 0] <= float(tok.axis_values(0).min()) + 1e-6  # (B, T+1)
-            if f"{ACTION}_is_pad" in batch:
-                full_brake = full_brake | batch[f"{ACTION}_is_pad"].bool()
-            hold = full_brake.all(dim=1)
-            weight = keep.float() * torch.where(hold, cfg.hold_loss_weight, 1.0)[:, None]
+        sample_weight = self._sample_weights(batch, actions)  # (B,)
+        weight = keep.float() * sample_weight[:, None]
         ctrl = (per_token * weight).sum() / weight.sum().clamp_min(1e-6)
         loss = ctrl
         info: dict[str, float] = {"ctrl_loss": ctrl.item()}

@@ -7,7 +7,7 @@ import torch
 
 from gym_parking.action_bins import ACTION_BINS_RELPATH, ActionBins, power_bins
 from gym_parking.features import ACTION, OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_PEDESTRIANS_FUTURE, OBS_STATE
-from lerobot_parkformer import ParkformerPolicy, make_parkformer_pre_post_processors
+from lerobot_parkformer import ParkformerConfig, ParkformerPolicy, make_parkformer_pre_post_processors
 from lerobot_parkformer.testing import observation, synthetic_batch, tiny_config
 
 
@@ -235,6 +235,42 @@ def test_hold_loss_weight_reweights_full_brake_chunks():
     only_moving, info = policy.forward(batch)
     sample_ce = torch.nn.functional.cross_entropy(logits[2:].transpose(1, 2), tokens[2:, 1:])
     torch.testing.assert_close(info["ctrl_loss"], sample_ce.item(), rtol=1e-5, atol=1e-5)
+
+
+def test_yield_loss_weight_reweights_braking_near_pedestrians():
+    torch.manual_seed(0)
+    policy = _policy()
+    policy.eval()
+    batch = synthetic_batch(3)
+    batch[ACTION][:, :, 0] = 0.5
+    batch[ACTION][0, 0, 0] = -1.0  # sample 0: brakes now with a pedestrian 2 m ahead -> a yield sample
+    batch[ACTION][1, 0, 0] = -1.0  # sample 1: brakes now, its only pedestrian 10 m away -> not one
+    peds = torch.zeros_like(batch[OBS_PEDESTRIANS])
+    peds[0, 0, -1] = torch.tensor([2.0, 0.0, 0, 0, 0, 0, 1.0])
+    peds[1, 0, -1] = torch.tensor([10.0, 0.0, 0, 0, 0, 0, 1.0])
+    peds[2, 0, -1] = torch.tensor([1.0, 1.0, 0, 0, 0, 0, 1.0])  # close, but sample 2 does not brake
+    batch[OBS_PEDESTRIANS] = peds
+    memory, _ = policy.model.encode(batch, with_future=True)
+    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
+    logits = policy.model.decoder(tokens[:, :-1], memory)
+    per_sample = torch.nn.functional.cross_entropy(
+        logits.transpose(1, 2), tokens[:, 1:], reduction="none"
+    ).mean(1)  # (3,) every sample has the same number of tokens
+    policy.config.yield_loss_weight = 4.0
+    _, info = policy.forward(batch)
+    expected = (4.0 * per_sample[0] + per_sample[1] + per_sample[2]) / 6.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    # A radius below 2 m leaves no yield sample: the plain mean.
+    policy.config.yield_radius_m = 1.5
+    _, info = policy.forward(batch)
+    torch.testing.assert_close(info["ctrl_loss"], per_sample.mean().item(), rtol=1e-5, atol=1e-5)
+
+
+def test_negative_loss_weights_are_rejected():
+    with pytest.raises(ValueError, match="yield_loss_weight"):
+        ParkformerConfig(yield_loss_weight=-1.0)
+    with pytest.raises(ValueError, match="yield_radius_m"):
+        ParkformerConfig(yield_radius_m=0.0)
 
 
 def _ped_loss(policy, batch):
