@@ -154,6 +154,10 @@ class ParkformerConfig(PreTrainedConfig):
     ``yield_radius_m`` of the ego centre (the frames where the expert yields; multiplies ``hold_loss_weight``).
     Such frames are under 1 % of the expert data, and a probe of the round-4 checkpoint showed its brake decisions
     hardly change when the pedestrians are removed from its input (``docs/benchmark.md``, session 6). 1 = off."""
+    near_pedestrian_loss_weight: float = 1.0
+    """Weight of the control loss on every sample with a pedestrian within ``yield_radius_m``, braking or not (the
+    states where a pedestrian decides between going and holding; about a quarter of the expert frames at 6 m).
+    Unlike ``yield_loss_weight`` it does not favour braking. 1 = off."""
     yield_radius_m: float = 6.0
     """Pedestrian distance (m, ego centre to pedestrian centre) below which a full brake counts as yielding."""
     ped_loss_weight: float = 1.0
@@ -214,7 +218,7 @@ class ParkformerConfig(PreTrainedConfig):
             )
         if len(self.backbone_channels) != 3:
             raise ValueError(f"backbone_channels needs 3 stage widths, got {self.backbone_channels}")
-        for name in ("hold_loss_weight", "yield_loss_weight"):
+        for name in ("hold_loss_weight", "yield_loss_weight", "near_pedestrian_loss_weight"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
         if self.yield_radius_m <= 0:

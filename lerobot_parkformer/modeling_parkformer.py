@@ -638,13 +638,18 @@ class ParkformerPolicy(PreTrainedPolicy):
 
     # --- training ----------------------------------------------------------------------------------------
     def _sample_weights(self, batch: dict[str, Tensor], actions: Tensor) -> Tensor:
-        """Per-sample weight (B,) of the control loss: ``hold_loss_weight`` x ``yield_loss_weight`` (see the config).
+        """Per-sample weight (B,) of the control loss: the product of ``hold_loss_weight``,
+        ``near_pedestrian_loss_weight`` and ``yield_loss_weight`` where each applies (see the config).
 
         actions: (B, T+1, 3) the target chunk in env units.
         """
         cfg = self.config
         weight = actions.new_ones(actions.shape[0])
-        if cfg.hold_loss_weight == 1.0 and cfg.yield_loss_weight == 1.0:
+        if (
+            cfg.hold_loss_weight == 1.0
+            and cfg.yield_loss_weight == 1.0
+            and cfg.near_pedestrian_loss_weight == 1.0
+        ):
             return weight
         brake = actions[..., 0] <= float(self.model.tokenizer.axis_values(0).min()) + 1e-6  # (B, T+1)
         if cfg.hold_loss_weight != 1.0:
@@ -653,12 +658,16 @@ class ParkformerPolicy(PreTrainedPolicy):
             if f"{ACTION}_is_pad" in batch:
                 full_brake = full_brake | batch[f"{ACTION}_is_pad"].bool()
             weight = torch.where(full_brake.all(dim=1), weight * cfg.hold_loss_weight, weight)
-        if cfg.yield_loss_weight != 1.0 and OBS_PEDESTRIANS in batch:
-            # A full brake now with a pedestrian close: the frames where the expert yields (a proxy; the data
-            # does not say why the expert brakes).
+        if (
+            cfg.yield_loss_weight != 1.0 or cfg.near_pedestrian_loss_weight != 1.0
+        ) and OBS_PEDESTRIANS in batch:
             now = batch[OBS_PEDESTRIANS][:, :, -1].float()  # (B, K, 7) current row, ego frame
             dist = torch.linalg.vector_norm(now[..., :2], dim=-1)
             close = ((now[..., PED_FEATURES - 1] > 0.5) & (dist < cfg.yield_radius_m)).any(dim=1)  # (B,)
+            # Every sample with a pedestrian close: the states where the pedestrian decides go or hold.
+            weight = torch.where(close, weight * cfg.near_pedestrian_loss_weight, weight)
+            # Of those, a full brake now: the frames where the expert yields (a proxy; the data does not say why
+            # the expert brakes).
             weight = torch.where(close & brake[:, 0], weight * cfg.yield_loss_weight, weight)
         return weight
 

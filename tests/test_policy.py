@@ -260,15 +260,23 @@ def test_yield_loss_weight_reweights_braking_near_pedestrians():
     _, info = policy.forward(batch)
     expected = (4.0 * per_sample[0] + per_sample[1] + per_sample[2]) / 6.0
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
-    # A radius below 2 m leaves no yield sample: the plain mean.
+    # near_pedestrian_loss_weight weights both close samples (0 brakes, 2 does not) and multiplies the yield weight.
+    policy.config.near_pedestrian_loss_weight = 2.0
+    _, info = policy.forward(batch)
+    expected = (8.0 * per_sample[0] + per_sample[1] + 2.0 * per_sample[2]) / 11.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    # A radius of 1.5 m leaves sample 2 (1.41 m away) as the only close one, and it does not brake.
     policy.config.yield_radius_m = 1.5
     _, info = policy.forward(batch)
-    torch.testing.assert_close(info["ctrl_loss"], per_sample.mean().item(), rtol=1e-5, atol=1e-5)
+    expected = (per_sample[0] + per_sample[1] + 2.0 * per_sample[2]) / 4.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
 
 
 def test_negative_loss_weights_are_rejected():
     with pytest.raises(ValueError, match="yield_loss_weight"):
         ParkformerConfig(yield_loss_weight=-1.0)
+    with pytest.raises(ValueError, match="near_pedestrian_loss_weight"):
+        ParkformerConfig(near_pedestrian_loss_weight=-0.5)
     with pytest.raises(ValueError, match="yield_radius_m"):
         ParkformerConfig(yield_radius_m=0.0)
 

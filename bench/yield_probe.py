@@ -1,0 +1,233 @@
+"""Does a ParkFormer checkpoint yield to pedestrians, and does it look at them at all? Two probes.
+
+``frames``: on frames of a recorded dataset, the policy's first predicted pedal (one decoded step) with the real
+inputs, with the pedestrians removed (history zeroed, the BEV's pedestrian bit cleared) and with the ego
+acceleration set to its dataset mean (a normalized 0). Frame groups: yield onsets (the first full-brake frame of a
+hold, moving, a pedestrian within ``--radius``), sustained yields, moving frames near a pedestrian that do not brake,
+and brakes with no pedestrian near. A policy that uses the pedestrians brakes less on the yield groups without them.
+
+``closed-loop``: protocol runs with the policy driving alone while the expert labels every step (the DAgger driver,
+expert share 0). For every run that ends on a pedestrian, how many of its last ``--window`` steps the expert's
+pedestrian guard said hold and how many of them the policy braked.
+
+    HF_HUB_OFFLINE=1 HF_LEROBOT_HOME=/tmp/lerobot_home python bench/yield_probe.py frames \\
+        lerobot_parkformer/pretrained/parkformer_bev_dagger4_cpu --repo-id lerobot_parkformer/parking_expert_bev
+    OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1 python bench/yield_probe.py closed-loop \\
+        lerobot_parkformer/pretrained/parkformer_bev_dagger4_cpu --scenario perpendicular --every 2
+
+Both print a small table and write JSON with ``--output``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+BRAKE = -0.999
+"""A pedal at or below this is a full brake (the lowest throttle/brake bin is -1)."""
+
+
+# ---------------------------------------------------------------------------------------------- frames probe
+def frame_groups(
+    actions: np.ndarray, state: np.ndarray, pedestrians: np.ndarray, episode: np.ndarray, radius: float
+) -> dict[str, np.ndarray]:
+    """Boolean masks over dataset frames: the groups the frames probe compares.
+
+    actions (N, 3), state (N, 4), pedestrians (N, K, H, 7), episode (N,) -> name -> (N,) bool.
+    """
+    now = pedestrians[:, :, -1]
+    dist = np.where(now[..., 6] > 0, np.hypot(now[..., 0], now[..., 1]), np.inf).min(axis=1)
+    near = dist < radius
+    brake = actions[:, 0] <= BRAKE
+    moving = np.abs(state[:, 0]) > 0.3
+    same_episode = np.r_[False, episode[1:] == episode[:-1]]
+    onset = brake & ~np.r_[False, brake[:-1]] & same_episode
+    return {
+        "yield onset (first brake frame, moving, pedestrian near)": onset & near & moving,
+        "yield (brake, moving, pedestrian near)": brake & moving & near,
+        "no brake (moving, pedestrian near)": ~brake & moving & near,
+        "brake onset, no pedestrian near (moving)": onset & ~near & moving,
+    }
+
+
+def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
+    import torch
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    from gym_parking.features import OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_STATE
+    from gym_parking.rig import BEV_CLASSES
+    from lerobot_parkformer.benchmark.runner import load_policy
+
+    torch.set_num_threads(args.threads)
+    ds = LeRobotDataset(args.repo_id)
+    hf = ds.hf_dataset.with_format("numpy")
+    groups = frame_groups(
+        np.stack(hf["action"]),
+        np.stack(hf[OBS_STATE]),
+        np.stack(hf[OBS_PEDESTRIANS]),
+        np.asarray(hf["episode_index"]),
+        args.radius,
+    )
+    lp = load_policy(args.checkpoint, "perpendicular", device="cpu")
+    model = lp.policy.model
+    keep_bits = 255 ^ (1 << BEV_CLASSES.index("pedestrian"))
+
+    def first_pedal(idx: np.ndarray, variant: str) -> np.ndarray:
+        items = [ds[int(i)] for i in idx]
+        batch = {
+            k: torch.stack([it[k] for it in items]) for k in (OBS_STATE, OBS_GOAL, OBS_PEDESTRIANS, OBS_BEV)
+        }
+        if variant == "no pedestrians":
+            batch[OBS_PEDESTRIANS] = torch.zeros_like(batch[OBS_PEDESTRIANS])
+            batch[OBS_BEV] = batch[OBS_BEV] & keep_bits
+        batch["task"] = [""] * len(idx)
+        batch = lp.preprocessor(batch)
+        if variant == "no acceleration":
+            batch[OBS_STATE][:, 1] = 0.0  # the normalized dataset mean
+        with torch.inference_mode():
+            memory, _ = model.encode(batch)
+            return model.generate(memory, 1)[:, 0, 0].numpy()
+
+    rng = np.random.default_rng(args.seed)
+    out: dict[str, Any] = {
+        "checkpoint": str(args.checkpoint),
+        "repo_id": args.repo_id,
+        "radius_m": args.radius,
+    }
+    rows = []
+    for name, mask in groups.items():
+        pool = np.flatnonzero(mask)
+        idx = np.sort(rng.choice(pool, size=min(args.samples, len(pool)), replace=False))
+        row: dict[str, Any] = {"group": name, "frames_in_dataset": int(len(pool)), "sampled": int(len(idx))}
+        for variant in ("inputs", "no pedestrians", "no acceleration"):
+            pedal = np.concatenate(
+                [first_pedal(c, variant) for c in np.array_split(idx, max(1, len(idx) // 64))]
+            )
+            row[f"brake % ({variant})"] = round(100.0 * float(np.mean(pedal <= BRAKE)), 1)
+        rows.append(row)
+    out["frames_total"] = len(ds)
+    out["groups"] = rows
+    print(f"{len(ds)} frames of {args.repo_id}; predicted full brake, % of sampled frames:")
+    print(
+        "| group | in data | sampled | inputs | no pedestrians | no acceleration |\n|---|---|---|---|---|---|"
+    )
+    for r in rows:
+        print(
+            f"| {r['group']} | {r['frames_in_dataset']} | {r['sampled']} | {r['brake % (inputs)']} | "
+            f"{r['brake % (no pedestrians)']} | {r['brake % (no acceleration)']} |"
+        )
+    return out
+
+
+# ----------------------------------------------------------------------------------------- closed-loop probe
+def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
+    import gymnasium as gym
+
+    import gym_parking  # noqa: F401
+    from lerobot_parkformer.benchmark.protocol import make_runs
+    from lerobot_parkformer.benchmark.runner import env_config_for
+    from lerobot_parkformer.dagger import DaggerDriver
+
+    runs = make_runs(args.scenario, quick=args.quick)[args.offset :: args.every]
+    driver = DaggerDriver(args.checkpoint, expert_share=0.0)
+    cfg = env_config_for(args.checkpoint, args.scenario)
+    env = gym.make(cfg.gym_id, disable_env_checker=cfg.disable_env_checker, **cfg.gym_kwargs)
+    max_steps = int(cfg.episode_length)
+    outcomes: dict[str, int] = {}
+    hits = []
+    t0 = time.perf_counter()
+    for run in runs:
+        driver.seed_episode(run.seed)
+        obs, info = env.reset(seed=run.seed, options=run.reset_options())
+        driver.reset(env)
+        guard, policy_brake, steps, done, truncated = [], [], 0, False, False
+        while not done:
+            holds = driver.expert.holds
+            driver.act(obs)  # the expert's label; the policy's action is executed
+            action = driver.executed_action()
+            guard.append(driver.expert.holds > holds)
+            policy_brake.append(bool(action[0] <= BRAKE))
+            obs, _, terminated, truncated, info = env.step(action)
+            steps += 1
+            done = terminated or truncated or steps >= max_steps
+        term = info.get("termination") or "timeout"
+        outcomes[term] = outcomes.get(term, 0) + 1
+        if term == "collision" and any("pedestrian" in c for c in info.get("collided_with", [])):
+            g = np.array(guard[-args.window :])
+            b = np.array(policy_brake[-args.window :])
+            # How long before the collision the expert's guard first said hold (within the run).
+            held_steps = [i for i, x in enumerate(guard) if x]
+            lead = (len(guard) - held_steps[0]) if held_steps else 0
+            hits.append(
+                {
+                    "seed": run.seed,
+                    "target_slot": run.target_slot,
+                    "steps": steps,
+                    "guard_steps_in_window": int(g.sum()),
+                    "policy_brake_when_guard": int((g & b).sum()),
+                    "first_guard_steps_before_collision": int(lead),
+                }
+            )
+    n_guarded = sum(1 for h in hits if h["guard_steps_in_window"] >= 10)
+    n_ignored = sum(
+        1
+        for h in hits
+        if h["guard_steps_in_window"] and h["policy_brake_when_guard"] <= 0.2 * h["guard_steps_in_window"]
+    )
+    out = {
+        "checkpoint": str(args.checkpoint),
+        "scenario": args.scenario,
+        "runs": len(runs),
+        "outcomes": outcomes,
+        "pedestrian_collisions": len(hits),
+        "guard_held_10_steps_or_more": n_guarded,
+        "policy_braked_at_most_20pct_of_guard_steps": n_ignored,
+        "window_steps": args.window,
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "collisions": hits,
+    }
+    print(
+        f"{args.scenario}: {len(runs)} runs {outcomes}; {len(hits)} end on a pedestrian; in {n_guarded} of them the "
+        f"expert's guard said hold for >= 10 of the last {args.window} steps (1 s); in {n_ignored} the policy braked "
+        f"on at most 20 % of the guard's hold steps."
+    )
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="probe", required=True)
+    f = sub.add_parser("frames", help="predictions on dataset frames with and without pedestrians")
+    f.add_argument("checkpoint", type=Path)
+    f.add_argument("--repo-id", default="lerobot_parkformer/parking_expert_bev")
+    f.add_argument("--radius", type=float, default=6.0, help="pedestrian distance counted as near, m")
+    f.add_argument("--samples", type=int, default=256, help="frames sampled per group")
+    f.add_argument("--seed", type=int, default=0)
+    f.add_argument("--threads", type=int, default=2)
+    c = sub.add_parser(
+        "closed-loop", help="pedestrian collisions with the expert labelling the policy's states"
+    )
+    c.add_argument("checkpoint", type=Path)
+    c.add_argument("--scenario", choices=("perpendicular", "parallel"), default="perpendicular")
+    c.add_argument("--quick", action="store_true", help="the quick protocol's runs")
+    c.add_argument("--every", type=int, default=1, help="every n-th protocol run")
+    c.add_argument(
+        "--offset", type=int, default=0, help="first protocol run (with --every: a share of the runs)"
+    )
+    c.add_argument("--window", type=int, default=20, help="steps before the collision inspected")
+    for q in (f, c):
+        q.add_argument("--output", type=Path, help="write the result as JSON here")
+    args = p.parse_args(argv)
+    result = frames_probe(args) if args.probe == "frames" else closed_loop_probe(args)
+    if args.output:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        args.output.write_text(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main()
