@@ -114,6 +114,11 @@ class ParkformerConfig(PreTrainedConfig):
     ego_state_indices: list[int] = field(default_factory=lambda: [0, 1, 2, 3])
     """Entries of observation.state fed to the ego MLP. The paper uses speed and acceleration ([0, 1]); our world
     also has a steering-rate limit and stop-to-shift gears, so the current steer angle and gear are included."""
+    ego_state_knockout: list[int] = field(default_factory=list)
+    """Entries of observation.state (a subset of ``ego_state_indices``) fed to the ego MLP as 0, their normalized
+    dataset mean, so the policy cannot use them while its layer shapes stay those of a checkpoint it fine-tunes.
+    ``[1]`` removes the acceleration, which is the previous step's pedal: a shortcut by which a cloned policy keeps
+    braking because it was braking (``docs/benchmark.md``, session 6)."""
     d_motion: int = 32
     """Width of the motion-context tokens (paper: 64)."""
     ped_hidden: int = 32
@@ -221,6 +226,11 @@ class ParkformerConfig(PreTrainedConfig):
         for name in ("hold_loss_weight", "yield_loss_weight", "near_pedestrian_loss_weight"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
+        if not set(self.ego_state_knockout) <= set(self.ego_state_indices):
+            raise ValueError(
+                f"ego_state_knockout {self.ego_state_knockout} must be a subset of ego_state_indices "
+                f"{self.ego_state_indices}"
+            )
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:

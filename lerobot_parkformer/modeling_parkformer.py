@@ -133,6 +133,8 @@ class EgoPedestrianEncoder(nn.Module):
         super().__init__()
         d = config.d_motion
         self.state_index = list(config.ego_state_indices)
+        # Positions (within the selected entries) that are fed as 0, the normalized dataset mean.
+        self.knockout = [self.state_index.index(i) for i in config.ego_state_knockout]
         self.use_pedestrians = config.use_pedestrians
         self.ego_mlp = MLP(len(self.state_index), d, d)
         self.register_buffer("ego_pe", sincos_1d(n_tokens, d), persistent=False)
@@ -161,7 +163,11 @@ class EgoPedestrianEncoder(nn.Module):
     def forward(
         self, state: Tensor, pedestrians: Tensor | None, future: Tensor | None = None
     ) -> tuple[Tensor, Tensor | None, Tensor | None]:
-        ego = self.ego_mlp(state[:, self.state_index])  # (B, d)
+        ego_in = state[:, self.state_index]  # (B, S)
+        if self.knockout:
+            ego_in = ego_in.clone()
+            ego_in[:, self.knockout] = 0.0
+        ego = self.ego_mlp(ego_in)  # (B, d)
         x = self.ego_norm(ego[:, None] + self.ego_pe)  # (B, n_tokens, d)
         if not self.use_pedestrians:
             return x, None, None

@@ -281,6 +281,28 @@ def test_negative_loss_weights_are_rejected():
         ParkformerConfig(yield_radius_m=0.0)
 
 
+def test_ego_state_knockout_removes_the_entry_from_the_policy():
+    policy = _policy()
+    knocked = _policy(ego_state_knockout=[1])
+    knocked.load_state_dict(policy.state_dict())  # same shapes: it can fine-tune the other's checkpoint
+    policy.eval()
+    knocked.eval()
+    batch = synthetic_batch(2)
+    other = {k: v.clone() if torch.is_tensor(v) else v for k, v in batch.items()}
+    other[OBS_STATE][:, 1] += 3.0  # a different acceleration
+    with torch.no_grad():
+        differ = policy.model.encode(batch)[0] - policy.model.encode(other)[0]
+        same = knocked.model.encode(batch)[0] - knocked.model.encode(other)[0]
+        speed = {k: v.clone() if torch.is_tensor(v) else v for k, v in batch.items()}
+        speed[OBS_STATE][:, 0] += 3.0
+        still_used = knocked.model.encode(batch)[0] - knocked.model.encode(speed)[0]
+    assert differ.abs().max() > 1e-4  # the acceleration matters by default
+    assert same.abs().max() < 1e-6
+    assert still_used.abs().max() > 1e-4  # the other entries still do
+    with pytest.raises(ValueError, match="ego_state_knockout"):
+        ParkformerConfig(ego_state_indices=[0, 2, 3], ego_state_knockout=[1])
+
+
 def _ped_loss(policy, batch):
     from lerobot_parkformer.pedestrian import trajectory_loss
 
