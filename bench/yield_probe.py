@@ -28,8 +28,10 @@ from typing import Any
 
 import numpy as np
 
-BRAKE = -0.999
-"""A pedal at or below this is a full brake (the lowest throttle/brake bin is -1)."""
+from gym_parking.action_bins import DEFAULT_ACTION_BINS
+
+BRAKE = min(DEFAULT_ACTION_BINS.axis_values()[0]) + 1e-6
+"""A pedal at or below this is a full brake: the lowest throttle/brake bin (as the policy's loss weights test it)."""
 
 
 # ---------------------------------------------------------------------------------------------- frames probe
@@ -77,21 +79,28 @@ def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
     model = lp.policy.model
     keep_bits = 255 ^ (1 << BEV_CLASSES.index("pedestrian"))
 
-    def first_pedal(idx: np.ndarray, variant: str) -> np.ndarray:
+    variants = ("inputs", "no pedestrians", "no acceleration")
+
+    def first_pedals(idx: np.ndarray) -> dict[str, np.ndarray]:
+        """The first decoded pedal (len(idx),) of each input variant, the frames loaded once."""
         items = [ds[int(i)] for i in idx]
-        batch = {
+        raw = {
             k: torch.stack([it[k] for it in items]) for k in (OBS_STATE, OBS_GOAL, OBS_PEDESTRIANS, OBS_BEV)
         }
-        if variant == "no pedestrians":
-            batch[OBS_PEDESTRIANS] = torch.zeros_like(batch[OBS_PEDESTRIANS])
-            batch[OBS_BEV] = batch[OBS_BEV] & keep_bits
-        batch["task"] = [""] * len(idx)
-        batch = lp.preprocessor(batch)
-        if variant == "no acceleration":
-            batch[OBS_STATE][:, 1] = 0.0  # the normalized dataset mean
-        with torch.inference_mode():
-            memory, _ = model.encode(batch)
-            return model.generate(memory, 1)[:, 0, 0].numpy()
+        out = {}
+        for variant in variants:
+            batch = dict(raw)
+            if variant == "no pedestrians":
+                batch[OBS_PEDESTRIANS] = torch.zeros_like(raw[OBS_PEDESTRIANS])
+                batch[OBS_BEV] = raw[OBS_BEV] & keep_bits
+            batch["task"] = [""] * len(idx)
+            batch = lp.preprocessor(batch)
+            if variant == "no acceleration":
+                batch[OBS_STATE][:, 1] = 0.0  # the normalized dataset mean
+            with torch.inference_mode():
+                memory, _ = model.encode(batch)
+                out[variant] = model.generate(memory, 1)[:, 0, 0].numpy()
+        return out
 
     rng = np.random.default_rng(args.seed)
     out: dict[str, Any] = {
@@ -104,10 +113,9 @@ def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
         pool = np.flatnonzero(mask)
         idx = np.sort(rng.choice(pool, size=min(args.samples, len(pool)), replace=False))
         row: dict[str, Any] = {"group": name, "frames_in_dataset": int(len(pool)), "sampled": int(len(idx))}
-        for variant in ("inputs", "no pedestrians", "no acceleration"):
-            pedal = np.concatenate(
-                [first_pedal(c, variant) for c in np.array_split(idx, max(1, len(idx) // 64))]
-            )
+        chunks = [first_pedals(c) for c in np.array_split(idx, max(1, len(idx) // 64))]
+        for variant in variants:
+            pedal = np.concatenate([c[variant] for c in chunks])
             row[f"brake % ({variant})"] = round(100.0 * float(np.mean(pedal <= BRAKE)), 1)
         rows.append(row)
     out["frames_total"] = len(ds)
@@ -145,7 +153,9 @@ def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
         driver.seed_episode(run.seed)
         obs, info = env.reset(seed=run.seed, options=run.reset_options())
         driver.reset(env)
-        guard, policy_brake, steps, done, truncated = [], [], 0, False, False
+        guard: list[bool] = []
+        policy_brake: list[bool] = []
+        done = False
         while not done:
             holds = driver.expert.holds
             driver.act(obs)  # the expert's label; the policy's action is executed
@@ -153,8 +163,7 @@ def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
             guard.append(driver.expert.holds > holds)
             policy_brake.append(bool(action[0] <= BRAKE))
             obs, _, terminated, truncated, info = env.step(action)
-            steps += 1
-            done = terminated or truncated or steps >= max_steps
+            done = terminated or truncated or len(guard) >= max_steps
         term = info.get("termination") or "timeout"
         outcomes[term] = outcomes.get(term, 0) + 1
         if term == "collision" and any("pedestrian" in c for c in info.get("collided_with", [])):
@@ -167,7 +176,7 @@ def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
                 {
                     "seed": run.seed,
                     "target_slot": run.target_slot,
-                    "steps": steps,
+                    "steps": len(guard),
                     "guard_steps_in_window": int(g.sum()),
                     "policy_brake_when_guard": int((g & b).sum()),
                     "first_guard_steps_before_collision": int(lead),
