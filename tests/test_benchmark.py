@@ -357,6 +357,29 @@ def test_policy_row_batched_runner_with_video(tiny_checkpoint: Path, tmp_path: P
     assert frame.shape[1] == 3 * frame.shape[0]
 
 
+def test_a_sampling_policy_row_repeats_bit_for_bit(tiny_checkpoint: Path, tmp_path: Path) -> None:
+    """decoding="sample": the runner seeds torch per batch and the videos' extra forward passes draw from a forked
+    RNG, so the same runs give the same poses, filmed or not; and sampling does drive differently from greedy."""
+    import json
+    import shutil
+
+    from lerobot_parkformer.benchmark.runner import load_policy, run_policy
+
+    sampled = tmp_path / "sampled"
+    shutil.copytree(tiny_checkpoint, sampled)
+    cfg = json.loads((sampled / "config.json").read_text())
+    (sampled / "config.json").write_text(json.dumps({**cfg, "decoding": "sample", "temperature": 5.0}))
+    runs = P.make_runs("perpendicular", quick=True)[:3]
+
+    def poses(path: Path, video_runs: dict | None = None) -> list:
+        lp = load_policy(path, "perpendicular", device="cpu", episode_length=8)
+        return [r.final_pose for r in run_policy(lp, runs, batch_size=2, video_runs=video_runs)]
+
+    first = poses(sampled)
+    assert poses(sampled, {1: str(tmp_path / "v.mp4")}) == first
+    assert poses(tiny_checkpoint) != first
+
+
 def test_lerobot_eval_cli_on_a_checkpoint(tiny_checkpoint: Path, tmp_path: Path) -> None:
     from lerobot_parkformer.benchmark.runner import run_lerobot_eval
 

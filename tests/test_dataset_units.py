@@ -65,6 +65,15 @@ def test_settings_roundtrip_and_fingerprint() -> None:
     assert s.fingerprint() != RecordSettings(episodes=7, scenarios=("parallel",)).fingerprint()
     with pytest.raises(ValueError, match="Unknown scenario"):
         RecordSettings(scenarios=("diagonal",))
+    # The lane-end option is left out of the settings (and so of the fingerprint) at its default, so recordings
+    # made before it existed keep their fingerprint; set, it round-trips and changes the fingerprint.
+    assert "lane_end_prob" not in s.to_dict()
+    lanes = RecordSettings(
+        episodes=6, scenarios=("parallel",), image_size=(64, 96), depth=True, lane_end_prob=0.5
+    )
+    assert RecordSettings.from_dict(lanes.to_dict()) == lanes and lanes.fingerprint() != s.fingerprint()
+    with pytest.raises(ValueError, match="lane_end_prob"):
+        RecordSettings(lane_end_prob=-0.1)
 
 
 def test_manifest_refuses_other_settings(tmp_path) -> None:

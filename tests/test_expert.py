@@ -337,6 +337,21 @@ def test_expert_sweep_with_pedestrians(scenario: str) -> None:
     assert s["plan_ms_mean"] < 1000.0
 
 
+def test_expert_parks_beside_a_lane_end_planter() -> None:
+    """Training slots with a planter closing the lane ahead (the held-out slot 5's geometry) or behind: the expert
+    parks them, so a recording with ``--lane-end-prob`` shows the policy that geometry."""
+    records = run_expert_episodes(
+        "parallel",
+        episodes=6,
+        seed=0,
+        slot_split="train",
+        env_kwargs={"layout_kwargs": {"par_lane_end_prob": 0.5}},
+    )
+    s = summarize(records)
+    assert s["collision_rate"] == 0.0, s["failures"]
+    assert s["success_rate"] == 100.0, s["failures"]
+
+
 def test_expert_actions_are_snapped_to_the_bins() -> None:
     env = _env("perpendicular", max_pedestrians=0)
     obs, _ = env.reset(seed=1)

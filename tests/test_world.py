@@ -88,6 +88,45 @@ def test_slot_splits_and_layout_counts() -> None:
                 assert abs(lon) > t.length / 2 or abs(lat) > t.width / 2
 
 
+def test_lane_end_planters_close_the_street_beside_the_target() -> None:
+    planter = (70, 120, 50)
+    fixed = LayoutOptions(scenario="parallel", slot_split="train")
+    # Off (the protocol's street): the scene is exactly the one without the option, draw for draw.
+    a = make_scene(fixed, np.random.default_rng(5))
+    b = make_scene(
+        LayoutOptions(scenario="parallel", slot_split="train", par_lane_end_prob=0.0),
+        np.random.default_rng(5),
+    )
+    assert a.boxes == b.boxes and a.lines == b.lines
+    closed = LayoutOptions(scenario="parallel", par_lane_end_prob=1.0)
+    sides = set()
+    for seed in range(24):
+        target = seed % 6
+        scene = make_scene(closed, np.random.default_rng(seed), target_index=target)
+        t = scene.target
+        planters = [p for p in scene.boxes if p.color == planter]
+        assert len(planters) in (2, 3)  # the two street-end planters stay; at most one more
+        lane = scene.lines[0]
+        if len(planters) == 2:  # the coin chose the side where the street's own end already is
+            assert target in (0, 5)
+            continue
+        p = planters[2]
+        ahead = p.x > t.x
+        sides.add((target, ahead))
+        # The planter touches the target slot's front (rear) edge and covers the kerbside lane to the street's end.
+        edge = t.x + (t.length / 2 if ahead else -t.length / 2)
+        assert abs((p.x - p.length / 2 if ahead else p.x + p.length / 2) - edge) < 1e-9
+        assert p.y - p.width / 2 == 0.0 and p.y + p.width / 2 == t.width
+        # No parked car on the covered slots, and the lane's line ends at the planter.
+        for v in scene.boxes:
+            if v.kind == "vehicle":
+                assert (v.x < edge) if ahead else (v.x > edge)
+        assert abs((lane[1][0] if ahead else lane[0][0]) - edge) < 1e-9
+    assert {a for _, a in sides} == {True, False}
+    with pytest.raises(ValueError, match="par_lane_end_prob"):
+        LayoutOptions(scenario="parallel", par_lane_end_prob=1.5)
+
+
 def test_invalid_options_fail_at_construction() -> None:
     with pytest.raises(ValueError, match="scenario"):
         ParkingEnv(scenario="diagonal")

@@ -116,9 +116,16 @@ def _making_text(info: dict[str, Any]) -> str:
         "rule": f"episode i, attempt a -> seed base_seed + i + a * {RETRY_SEED_STRIDE}",
         "base_seed": settings["seed"],
     }
+    lane_end = settings.get("lane_end_prob", 0.0)
+    lane_ends = (
+        f"\n- street: a planter closes the parking lane right beside the target slot with probability {lane_end:g} "
+        "per side (training-time randomisation)"
+        if lane_end
+        else ""
+    )
     return f"""- generator: `parking-dataset record`, settings fingerprint `{info["settings_fingerprint"]}`; full
   settings in `meta/parking_dataset.json`
-- target slots: split `{settings["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones)
+- target slots: split `{settings["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones){lane_ends}
 - pedestrians: up to {settings["max_pedestrians"]} per episode; seeds: {seeds["rule"]}, base seed
   {seeds["base_seed"]}
 

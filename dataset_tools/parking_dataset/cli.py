@@ -116,6 +116,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="target slots (default train: even slots)",
     )
     rec.add_argument(
+        "--lane-end-prob",
+        type=float,
+        default=0.0,
+        help="street only: probability per side that a planter closes the parking lane right beside the target "
+        "slot (a training-time randomisation; default 0, the protocol's fixed street)",
+    )
+    rec.add_argument(
         "--max-steps",
         type=int,
         default=None,
@@ -240,6 +247,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
         driver="dagger" if args.dagger else args.driver,
         dagger_policy=str(Path(args.dagger).resolve()) if args.dagger else None,
         dagger_expert_share=args.dagger_expert_share,
+        lane_end_prob=args.lane_end_prob,
     )
     if args.push_to_hub:
         try:

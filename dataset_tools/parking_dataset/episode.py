@@ -71,6 +71,7 @@ def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
         bev_resolution=BEV_GT_SPEC.resolution,
         max_pedestrians=settings.max_pedestrians,
         slot_split=settings.slot_split,
+        layout_kwargs={"par_lane_end_prob": settings.lane_end_prob},
     )
 
 

@@ -98,6 +98,9 @@ class RecordSettings:
     """With ``driver="dagger"``: the policy checkpoint (``pretrained_model`` folder) that drives."""
     dagger_expert_share: float = 0.0
     """With ``driver="dagger"``: probability per step that the env executes the expert's label instead."""
+    lane_end_prob: float = 0.0
+    """Street only: probability per side that a planter closes the parking lane right beside the target slot
+    (``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end directly ahead or behind."""
 
     def __post_init__(self) -> None:
         if self.episodes < 1:
@@ -120,6 +123,8 @@ class RecordSettings:
             raise ValueError(f"action_noise must be in [0, 1], got {self.action_noise}")
         if (self.driver == "dagger") != (self.dagger_policy is not None):
             raise ValueError("driver='dagger' and dagger_policy (the checkpoint that drives) go together")
+        if not (0.0 <= self.lane_end_prob <= 1.0):
+            raise ValueError(f"lane_end_prob must be in [0, 1], got {self.lane_end_prob}")
         if not (0.0 <= self.dagger_expert_share <= 1.0):
             raise ValueError(f"dagger_expert_share must be in [0, 1], got {self.dagger_expert_share}")
         if self.max_steps is not None and self.max_steps < 2:
@@ -133,8 +138,12 @@ class RecordSettings:
         return {s: n + (1 if i < k else 0) for i, s in enumerate(self.scenarios)}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able form (tuples become lists)."""
-        return json.loads(json.dumps(asdict(self)))
+        """JSON-able form (tuples become lists). ``lane_end_prob`` is left out at its default, 0, so that the
+        fingerprints of recordings made before it existed stay valid (an interrupted one still resumes)."""
+        data = json.loads(json.dumps(asdict(self)))
+        if data["lane_end_prob"] == 0.0:
+            del data["lane_end_prob"]
+        return data
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> RecordSettings:

@@ -102,6 +102,12 @@ class LayoutOptions:
     par_num_slots: int = 6
     par_road_width: float = 6.0
     """Drivable width between the parking lane and the far kerb."""
+    par_lane_end_prob: float = 0.0
+    """Street only: probability that a planter closes the parking lane right beside the target slot, ahead of it or
+    behind it (a fair coin; covering the slots between the target and that end of the street).
+    A training-time randomisation: with the even/odd split no training slot has the street's end planter directly
+    ahead, which only the held-out slot 5 has (``docs/benchmark.md``, session 4). 0 = the fixed street (the
+    protocol's world); the draws are made only when it is above 0, so the fixed street's seeds are unchanged."""
 
     def __post_init__(self) -> None:
         if self.scenario not in SCENARIOS:
@@ -111,6 +117,8 @@ class LayoutOptions:
         lo, hi = self.occupancy
         if not (0.0 <= lo <= hi <= 1.0):
             raise ValueError(f"occupancy must satisfy 0 <= low <= high <= 1, got {self.occupancy}.")
+        if not (0.0 <= self.par_lane_end_prob <= 1.0):
+            raise ValueError(f"par_lane_end_prob must be in [0, 1], got {self.par_lane_end_prob}.")
         if self.perp_rows != 4 and self.scenario == "perpendicular":
             raise ValueError("The perpendicular lot has exactly 4 rows (two double-sided aisles).")
 
@@ -145,6 +153,8 @@ _CAR_COLOURS: tuple[tuple[int, int, int], ...] = (
 WALL_COLOUR = (150, 140, 130)
 KERB_COLOUR = (175, 175, 165)
 PLANTER_COLOUR = (70, 120, 50)
+PAR_MARGIN = 15.0
+"""Length of street (m) before the first and after the last kerbside slot, closed by a planter at the kerb."""
 
 
 def _wall(x0: float, y0: float, x1: float, y1: float, height: float = 2.0, colour=WALL_COLOUR) -> Box:
@@ -209,9 +219,8 @@ def _perpendicular(opts: LayoutOptions) -> tuple[list[Slot], list[Box], list, tu
 
 def _parallel(opts: LayoutOptions) -> tuple[list[Slot], list[Box], list, tuple, list, list, list]:
     ln, sw, n, road = opts.par_slot_length, opts.par_slot_width, opts.par_num_slots, opts.par_road_width
-    margin = 15.0
-    x_lo, x_hi = margin, margin + n * ln
-    length_x = x_hi + margin
+    x_lo, x_hi = PAR_MARGIN, PAR_MARGIN + n * ln
+    length_x = x_hi + PAR_MARGIN
     sidewalk = 3.0
     slots = [Slot(i, x_lo + (i + 0.5) * ln, sw / 2, 0.0, ln, sw) for i in range(n)]
     y_far = sw + road
@@ -222,15 +231,51 @@ def _parallel(opts: LayoutOptions) -> tuple[list[Slot], list[Box], list, tuple, 
         _wall(x_hi, 0.0, length_x, sw, height=0.6, colour=PLANTER_COLOUR),
         _wall(0.0, y_far, length_x, y_far + 0.3, height=0.15, colour=KERB_COLOUR),  # far kerb
     ]
-    lines = [((x_lo, sw), (x_hi, sw))]
-    for i in range(n + 1):
-        x = x_lo + i * ln
-        lines.append(((x, 0.0), (x, sw)))
-    lines.append(((0.0, sw + road / 2), (length_x, sw + road / 2)))  # centre line
+    lines = _parallel_lines(opts, 0, n - 1)
     aisles = [(0.0, length_x, sw + road / 4, road / 4)]
     alongs = [Walkway((0.5, -sidewalk / 2), (length_x - 0.5, -sidewalk / 2))]
     crossings = [Walkway((x, sw + 0.35), (x, y_far - 0.35)) for x in np.linspace(x_lo - 4, x_hi + 4, 12)]
     return slots, boxes, lines, (0.0, -sidewalk - 0.3, length_x, y_far + 0.3), aisles, crossings, alongs
+
+
+def _parallel_lines(opts: LayoutOptions, first: int, last: int) -> list:
+    """The street's painted lines with the parking lane open from slot ``first`` to slot ``last`` (inclusive)."""
+    ln, sw, road = opts.par_slot_length, opts.par_slot_width, opts.par_road_width
+    x_lo = PAR_MARGIN
+    length_x = 2 * PAR_MARGIN + opts.par_num_slots * ln
+    lines = [((x_lo + first * ln, sw), (x_lo + (last + 1) * ln, sw))]
+    for i in range(first, last + 2):
+        x = x_lo + i * ln
+        lines.append(((x, 0.0), (x, sw)))
+    lines.append(((0.0, sw + road / 2), (length_x, sw + road / 2)))  # centre line
+    return lines
+
+
+def _close_lane_ends(
+    opts: LayoutOptions, slots: list[Slot], target: int, rng: np.random.Generator
+) -> tuple[list[Box], list, set[int]]:
+    """Draw whether a planter closes the parking lane right ahead of or behind the target slot (one side at most:
+    a slot closed at both ends is a gap of exactly one slot length, tighter than anything in the protocol, where
+    the expert's planner sometimes finds no path).
+
+    Returns the extra planter boxes, the painted lines of the lane that stays open and the slot indices the planter
+    covers (they get no parked car). Always makes two draws, whatever the target, so the rest of the scene's draws
+    do not depend on the outcome.
+    """
+    n = len(slots)
+    close = rng.random() < opts.par_lane_end_prob
+    ahead = rng.random() < 0.5
+    first, last = 0, n - 1
+    ln, sw = opts.par_slot_length, opts.par_slot_width
+    boxes = []
+    if close and ahead and target < n - 1:  # from the target's front edge to the street-end planter
+        boxes.append(_wall(slots[target].x + ln / 2, 0.0, slots[n - 1].x + ln / 2, sw, 0.6, PLANTER_COLOUR))
+        last = target
+    elif close and not ahead and target > 0:  # from the street-start planter to the target's rear edge
+        boxes.append(_wall(slots[0].x - ln / 2, 0.0, slots[target].x - ln / 2, sw, 0.6, PLANTER_COLOUR))
+        first = target
+    covered = set(range(0, first)) | set(range(last + 1, n))
+    return boxes, _parallel_lines(opts, first, last), covered
 
 
 def make_scene(opts: LayoutOptions, rng: np.random.Generator, target_index: int | None = None) -> Scene:
@@ -254,10 +299,14 @@ def make_scene(opts: LayoutOptions, rng: np.random.Generator, target_index: int 
             f"({len(allowed)} slots: {allowed[:4]}...)."
         )
     target = slots[target_index]
+    covered: set[int] = set()
+    if opts.scenario == "parallel" and opts.par_lane_end_prob > 0:
+        planters, lines, covered = _close_lane_ends(opts, slots, target_index, rng)
+        boxes.extend(planters)
     share = float(rng.uniform(*opts.occupancy))
     for slot in slots:
         fill = rng.random() < share
-        if slot.index != target_index and fill:
+        if slot.index != target_index and fill and slot.index not in covered:
             boxes.append(_parked_car(slot, rng, along_margin))
     lw = 0.15
     return Scene(opts.scenario, bounds, slots, target, boxes, lines, lw, aisles, crossings, alongs)

@@ -331,6 +331,9 @@ def run_policy(
             batch = list(range(b0, min(b0 + n_envs, len(runs))))
             benvs = envs[: len(batch)]
             policy.reset()
+            # A sampling policy (ParkFormer's decoding="sample") draws from torch's global RNG: seeding it per
+            # batch from the batch's first run makes a row's runs repeat bit for bit.
+            torch.manual_seed(runs[batch[0]].seed)
             obs_list, infos = [], []
             for env, ri in zip(benvs, batch, strict=True):
                 o, inf = env.reset(seed=runs[ri].seed, options=runs[ri].reset_options())
@@ -416,7 +419,9 @@ def _explain(lp: LoadedPolicy, observation: dict) -> dict:
     out: dict[str, Any] = {}
     pol = lp.policy
     try:
-        with torch.inference_mode():
+        # fork_rng: a sampling policy's pictures must not draw from the RNG that its driving draws from, or the
+        # filmed runs (and every later run of the batch) would depend on the number of videos.
+        with torch.random.fork_rng(devices=[]), torch.inference_mode():
             if hasattr(pol, "explain"):
                 ex = pol.explain(observation)
                 for k, v in ex.items():
