@@ -163,6 +163,15 @@ class ParkformerConfig(PreTrainedConfig):
     """Weight of the control loss on every sample with a pedestrian within ``yield_radius_m``, braking or not (the
     states where a pedestrian decides between going and holding; about a quarter of the expert frames at 6 m).
     Unlike ``yield_loss_weight`` it does not favour braking. 1 = off."""
+    go_loss_weight: float = 1.0
+    """Weight of the control loss on samples where the ego stands (|speed| < ``standstill_speed``) and the first
+    target action is not a full brake: the moments the expert pulls away (after a yield, a gear change, at the
+    start). About 5 % of the frames against 17 % standing holds; a policy fine-tuned with ``yield_loss_weight``
+    yields but then stands until the timeout (``docs/benchmark.md``, session 6), and this weight is the counterpart.
+    Needs the dataset's ``observation.state`` statistics, which ``lerobot-train`` hands to the policy (speed is
+    normalized in the batch). 1 = off."""
+    standstill_speed: float = 0.05
+    """Speed (m/s) below which the ego counts as standing for ``go_loss_weight``."""
     yield_radius_m: float = 6.0
     """Pedestrian distance (m, ego centre to pedestrian centre) below which a full brake counts as yielding."""
     ped_loss_weight: float = 1.0
@@ -223,7 +232,12 @@ class ParkformerConfig(PreTrainedConfig):
             )
         if len(self.backbone_channels) != 3:
             raise ValueError(f"backbone_channels needs 3 stage widths, got {self.backbone_channels}")
-        for name in ("hold_loss_weight", "yield_loss_weight", "near_pedestrian_loss_weight"):
+        for name in (
+            "hold_loss_weight",
+            "yield_loss_weight",
+            "near_pedestrian_loss_weight",
+            "go_loss_weight",
+        ):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
         if not set(self.ego_state_knockout) <= set(self.ego_state_indices):
@@ -231,6 +245,8 @@ class ParkformerConfig(PreTrainedConfig):
                 f"ego_state_knockout {self.ego_state_knockout} must be a subset of ego_state_indices "
                 f"{self.ego_state_indices}"
             )
+        if self.standstill_speed <= 0:
+            raise ValueError(f"standstill_speed must be > 0, got {self.standstill_speed}")
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:

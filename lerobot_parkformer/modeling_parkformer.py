@@ -513,6 +513,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         config.validate_features()
         if dataset_meta is not None and config.action_bins_from_dataset:
             self._read_dataset_bins(dataset_meta)
+        # The raw speed's mean and std, to tell standing samples for go_loss_weight (the batch's state is
+        # normalized); lerobot-train passes the dataset's stats, except when it resumes a run.
+        self._speed_stats: tuple[float, float] | None = None
+        state_stats = (dataset_stats or {}).get(OBS_STATE)
+        if state_stats is not None and "mean" in state_stats and "std" in state_stats:
+            mean, std = (torch.as_tensor(state_stats[k]).flatten()[0].item() for k in ("mean", "std"))
+            self._speed_stats = (float(mean), float(std))
         self.model = ParkformerModel(config)
         self.reset()
 
@@ -645,7 +652,8 @@ class ParkformerPolicy(PreTrainedPolicy):
     # --- training ----------------------------------------------------------------------------------------
     def _sample_weights(self, batch: dict[str, Tensor], actions: Tensor) -> Tensor:
         """Per-sample weight (B,) of the control loss: the product of ``hold_loss_weight``,
-        ``near_pedestrian_loss_weight`` and ``yield_loss_weight`` where each applies (see the config).
+        ``near_pedestrian_loss_weight``, ``yield_loss_weight`` and ``go_loss_weight`` where each applies (see the
+        config).
 
         actions: (B, T+1, 3) the target chunk in env units.
         """
@@ -655,6 +663,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             cfg.hold_loss_weight == 1.0
             and cfg.yield_loss_weight == 1.0
             and cfg.near_pedestrian_loss_weight == 1.0
+            and cfg.go_loss_weight == 1.0
         ):
             return weight
         brake = actions[..., 0] <= float(self.model.tokenizer.axis_values(0).min()) + 1e-6  # (B, T+1)
@@ -675,6 +684,17 @@ class ParkformerPolicy(PreTrainedPolicy):
             # Of those, a full brake now: the frames where the expert yields (a proxy; the data does not say why
             # the expert brakes).
             weight = torch.where(close & brake[:, 0], weight * cfg.yield_loss_weight, weight)
+        if cfg.go_loss_weight != 1.0:
+            if self._speed_stats is None:
+                raise ValueError(
+                    "go_loss_weight needs the dataset's observation.state statistics to tell standing samples "
+                    "(the batch's speed is normalized); build the policy with dataset_stats (lerobot-train does, "
+                    "except on --resume: restart the run instead)"
+                )
+            mean, std = self._speed_stats
+            speed = batch[OBS_STATE][:, 0].float() * std + mean  # undo MEAN_STD normalization, m/s
+            pull_away = (speed.abs() < cfg.standstill_speed) & ~brake[:, 0]
+            weight = torch.where(pull_away, weight * cfg.go_loss_weight, weight)
         return weight
 
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict[str, float]]:

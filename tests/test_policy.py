@@ -272,6 +272,35 @@ def test_yield_loss_weight_reweights_braking_near_pedestrians():
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
 
 
+def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
+    torch.manual_seed(0)
+    stats = {
+        OBS_STATE: {"mean": torch.tensor([0.5, 0.0, 0.0, 0.5]), "std": torch.tensor([2.0, 1.0, 1.0, 0.5])}
+    }
+    policy = ParkformerPolicy(tiny_config(), dataset_stats=stats)
+    policy.eval()
+    batch = synthetic_batch(3)
+    batch[ACTION][:, :, 0] = 0.5
+    state = batch[OBS_STATE]
+    state[:, 0] = (torch.tensor([0.0, 0.0, 1.0]) - 0.5) / 2.0  # normalized speeds of 0, 0 and 1 m/s
+    batch[ACTION][1, 0, 0] = -1.0  # sample 1 stands and keeps braking: a hold, not a go
+    memory, _ = policy.model.encode(batch, with_future=True)
+    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
+    logits = policy.model.decoder(tokens[:, :-1], memory)
+    per_sample = torch.nn.functional.cross_entropy(
+        logits.transpose(1, 2), tokens[:, 1:], reduction="none"
+    ).mean(1)
+    policy.config.go_loss_weight = 3.0
+    _, info = policy.forward(batch)
+    # Only sample 0 stands (raw speed 0 m/s after undoing the normalization) and does not brake.
+    expected = (3.0 * per_sample[0] + per_sample[1] + per_sample[2]) / 5.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    # Without the dataset's statistics the standing samples cannot be told: a clear error, not a silent no-op.
+    blind = ParkformerPolicy(tiny_config(go_loss_weight=3.0))
+    with pytest.raises(ValueError, match="go_loss_weight needs the dataset's observation.state statistics"):
+        blind.forward(batch)
+
+
 def test_negative_loss_weights_are_rejected():
     with pytest.raises(ValueError, match="yield_loss_weight"):
         ParkformerConfig(yield_loss_weight=-1.0)
@@ -279,6 +308,8 @@ def test_negative_loss_weights_are_rejected():
         ParkformerConfig(near_pedestrian_loss_weight=-0.5)
     with pytest.raises(ValueError, match="yield_radius_m"):
         ParkformerConfig(yield_radius_m=0.0)
+    with pytest.raises(ValueError, match="go_loss_weight"):
+        ParkformerConfig(go_loss_weight=-1.0)
 
 
 def test_ego_state_knockout_removes_the_entry_from_the_policy():
