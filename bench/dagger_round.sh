@@ -18,6 +18,12 @@
 # 2 = parkformer_bev_dagger1_cpu, 0.5, 700; 3 = the round-2 result, 0.3, 1500 (-> parkformer_bev_dagger3_cpu);
 # 4 = parkformer_bev_dagger3_cpu, 0.3, 1000, lr 1e-4, 900 episodes, hold weight 1.0, DAGGER_ROUNDS="4"
 #     (-> parkformer_bev_dagger4_cpu).
+# 5 = parkformer_bev_dagger4_cpu, 0.3, 1000, lr 1e-4, 900 episodes, hold weight 1.0, DAGGER_ROUNDS="5",
+#     LANE_EPISODES="600 450" (-> parkformer_bev_dagger5_cpu).
+# LANE_EPISODES="E D" adds two street-only recordings with the lane-end randomisation (--lane-end-prob
+# ${LANE_END_PROB:-0.5}, docs/dataset.md) to the combination: E expert episodes (DART noise 0.1, seed 20000;
+# lerobot_parkformer/parking_expert_lane_bev, recorded only if it is not in the cache yet) and D episodes that
+# CHECKPOINT drives (seed 16000 + 1000 * ROUND; lerobot_parkformer/parking_dagger<ROUND>_lane_bev).
 # Datasets go to $HF_LEROBOT_HOME (LeRobot's cache), training output and the table to OUT (default
 # outputs/dagger<ROUND>).
 set -euo pipefail
@@ -41,11 +47,26 @@ if [[ -n "$HOLD" ]]; then TRAIN_ARGS+=(--policy.hold_loss_weight="$HOLD"); fi
 mkdir -p "$OUT"
 .venv/bin/parking-dataset record --repo-id "lerobot_parkformer/parking_dagger${ROUND}_bev" --episodes "$EPISODES" --bev \
   --no-cameras --seed $((4000 + 1000 * ROUND)) --dagger "$CKPT" --dagger-expert-share "$SHARE" --no-progress
-.venv/bin/parking-dataset combine --repo-id "lerobot_parkformer/parking_expert_dagger${ROUND}_bev" --overwrite \
-  --sources "${SOURCES[@]}"
+if [[ -n "${LANE_EPISODES:-}" ]]; then
+  read -r LANE_EXPERT LANE_DAGGER <<< "$LANE_EPISODES"
+  LANE_P=${LANE_END_PROB:-0.5}
+  CACHE=${HF_LEROBOT_HOME:-$HOME/.cache/huggingface/lerobot}
+  if [[ ! -f "$CACHE/lerobot_parkformer/parking_expert_lane_bev/meta/info.json" ]]; then
+    .venv/bin/parking-dataset record --repo-id lerobot_parkformer/parking_expert_lane_bev --episodes "$LANE_EXPERT" \
+      --scenarios parallel --bev --no-cameras --action-noise 0.1 --seed 20000 --lane-end-prob "$LANE_P" --no-progress
+  fi
+  .venv/bin/parking-dataset record --repo-id "lerobot_parkformer/parking_dagger${ROUND}_lane_bev" \
+    --episodes "$LANE_DAGGER" --scenarios parallel --bev --no-cameras --seed $((16000 + 1000 * ROUND)) \
+    --dagger "$CKPT" --dagger-expert-share "$SHARE" --lane-end-prob "$LANE_P" --no-progress
+  SOURCES+=(lerobot_parkformer/parking_expert_lane_bev "lerobot_parkformer/parking_dagger${ROUND}_lane_bev")
+  COMBINED="lerobot_parkformer/parking_expert_dagger${ROUND}_lane_bev"
+else
+  COMBINED="lerobot_parkformer/parking_expert_dagger${ROUND}_bev"
+fi
+.venv/bin/parking-dataset combine --repo-id "$COMBINED" --overwrite --sources "${SOURCES[@]}"
 rm -rf "$OUT/train"
 .venv/bin/lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json --policy.path="$CKPT" "${TRAIN_ARGS[@]}" \
-  --dataset.repo_id="lerobot_parkformer/parking_expert_dagger${ROUND}_bev" --steps="$STEPS" --save_freq="$STEPS" \
+  --dataset.repo_id="$COMBINED" --steps="$STEPS" --save_freq="$STEPS" \
   --output_dir="$OUT/train" --seed=1000 > "$OUT/train.log" 2>&1
 .venv/bin/parking-benchmark --policy "parkformer_bev_dagger${ROUND}=$OUT/train/checkpoints/last/pretrained_model" \
   --train-dir "parkformer_bev_dagger${ROUND}=$OUT/train" --quick --videos 1 --batch-size 16 --output-dir "$OUT/benchmark"
