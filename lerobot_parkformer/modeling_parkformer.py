@@ -518,8 +518,8 @@ class ParkformerPolicy(PreTrainedPolicy):
         self._speed_stats: tuple[float, float] | None = None
         state_stats = (dataset_stats or {}).get(OBS_STATE)
         if state_stats is not None and "mean" in state_stats and "std" in state_stats:
-            mean, std = (torch.as_tensor(state_stats[k]).flatten()[0].item() for k in ("mean", "std"))
-            self._speed_stats = (float(mean), float(std))
+            mean, std = (float(torch.as_tensor(state_stats[k]).flatten()[0]) for k in ("mean", "std"))
+            self._speed_stats = (mean, std)
         self.model = ParkformerModel(config)
         self.reset()
 

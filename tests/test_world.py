@@ -10,7 +10,7 @@ import pytest
 
 import gym_parking
 from gym_parking.env import ParkingEnv, slot_errors
-from gym_parking.layout import LayoutOptions, make_scene, split_slots
+from gym_parking.layout import PLANTER_COLOUR, LayoutOptions, make_scene, split_slots
 from gym_parking.pedestrians import Pedestrian, PedestrianTracker, step_pedestrian
 from gym_parking.vehicle import FORWARD, REVERSE, VehicleParams, VehicleState, step_vehicle
 
@@ -89,7 +89,6 @@ def test_slot_splits_and_layout_counts() -> None:
 
 
 def test_lane_end_planters_close_the_street_beside_the_target() -> None:
-    planter = (70, 120, 50)
     fixed = LayoutOptions(scenario="parallel", slot_split="train")
     # Off (the protocol's street): the scene is exactly the one without the option, draw for draw.
     a = make_scene(fixed, np.random.default_rng(5))
@@ -104,7 +103,7 @@ def test_lane_end_planters_close_the_street_beside_the_target() -> None:
         target = seed % 6
         scene = make_scene(closed, np.random.default_rng(seed), target_index=target)
         t = scene.target
-        planters = [p for p in scene.boxes if p.color == planter]
+        planters = [p for p in scene.boxes if p.color == PLANTER_COLOUR]
         assert len(planters) in (2, 3)  # the two street-end planters stay; at most one more
         lane = scene.lines[0]
         if len(planters) == 2:  # the coin chose the side where the street's own end already is

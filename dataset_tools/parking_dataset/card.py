@@ -118,8 +118,8 @@ def _making_text(info: dict[str, Any]) -> str:
     }
     lane_end = settings.get("lane_end_prob", 0.0)
     lane_ends = (
-        f"\n- street: a planter closes the parking lane right beside the target slot with probability {lane_end:g} "
-        "per side (training-time randomisation)"
+        f"\n- street: a planter closes the parking lane right ahead of or behind the target slot with probability "
+        f"{lane_end:g} (training-time randomisation)"
         if lane_end
         else ""
     )

@@ -119,7 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--lane-end-prob",
         type=float,
         default=0.0,
-        help="street only: probability per side that a planter closes the parking lane right beside the target "
+        help="street only: probability that a planter closes the parking lane right ahead of or behind the target "
         "slot (a training-time randomisation; default 0, the protocol's fixed street)",
     )
     rec.add_argument(

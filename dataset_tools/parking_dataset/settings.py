@@ -99,8 +99,9 @@ class RecordSettings:
     dagger_expert_share: float = 0.0
     """With ``driver="dagger"``: probability per step that the env executes the expert's label instead."""
     lane_end_prob: float = 0.0
-    """Street only: probability per side that a planter closes the parking lane right beside the target slot
-    (``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end directly ahead or behind."""
+    """Street only: probability that a planter closes the parking lane right beside the target slot, ahead of it or
+    behind it (a fair coin; ``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end
+    directly ahead or behind."""
 
     def __post_init__(self) -> None:
         if self.episodes < 1:

@@ -162,6 +162,11 @@ def _wall(x0: float, y0: float, x1: float, y1: float, height: float = 2.0, colou
     return Box((x0 + x1) / 2, (y0 + y1) / 2, 0.0, x1 - x0, y1 - y0, height, colour, KIND_OBSTACLE)
 
 
+def _planter(x0: float, x1: float, lane_width: float) -> Box:
+    """A low planter closing the kerbside parking lane over [x0, x1]."""
+    return _wall(x0, 0.0, x1, lane_width, height=0.6, colour=PLANTER_COLOUR)
+
+
 def _parked_car(slot: Slot, rng: np.random.Generator, along_margin: float) -> Box:
     """A parked car of random size and colour, roughly centred in ``slot``, either heading."""
     length = float(rng.uniform(4.2, 4.9))
@@ -227,8 +232,8 @@ def _parallel(opts: LayoutOptions) -> tuple[list[Slot], list[Box], list, tuple, 
     boxes = [
         _wall(0.0, -sidewalk - 0.3, length_x, -sidewalk, height=3.0),  # building line behind the sidewalk
         _wall(0.0, -0.15, length_x, 0.0, height=0.15, colour=KERB_COLOUR),  # kerb
-        _wall(0.0, 0.0, x_lo, sw, height=0.6, colour=PLANTER_COLOUR),  # planters close the parking lane
-        _wall(x_hi, 0.0, length_x, sw, height=0.6, colour=PLANTER_COLOUR),
+        _planter(0.0, x_lo, sw),  # planters close the parking lane
+        _planter(x_hi, length_x, sw),
         _wall(0.0, y_far, length_x, y_far + 0.3, height=0.15, colour=KERB_COLOUR),  # far kerb
     ]
     lines = _parallel_lines(opts, 0, n - 1)
@@ -269,10 +274,10 @@ def _close_lane_ends(
     ln, sw = opts.par_slot_length, opts.par_slot_width
     boxes = []
     if close and ahead and target < n - 1:  # from the target's front edge to the street-end planter
-        boxes.append(_wall(slots[target].x + ln / 2, 0.0, slots[n - 1].x + ln / 2, sw, 0.6, PLANTER_COLOUR))
+        boxes.append(_planter(slots[target].x + ln / 2, slots[n - 1].x + ln / 2, sw))
         last = target
     elif close and not ahead and target > 0:  # from the street-start planter to the target's rear edge
-        boxes.append(_wall(slots[0].x - ln / 2, 0.0, slots[target].x - ln / 2, sw, 0.6, PLANTER_COLOUR))
+        boxes.append(_planter(slots[0].x - ln / 2, slots[target].x - ln / 2, sw))
         first = target
     covered = set(range(0, first)) | set(range(last + 1, n))
     return boxes, _parallel_lines(opts, first, last), covered
