@@ -172,6 +172,15 @@ class ParkformerConfig(PreTrainedConfig):
     normalized in the batch). 1 = off."""
     standstill_speed: float = 0.05
     """Speed (m/s) below which the ego counts as standing for ``go_loss_weight``."""
+    start_loss_weight: float = 1.0
+    """Weight of the control loss on an episode's first ``start_loss_seconds`` (the batch's ``timestamp``): the
+    moments the expert chooses its manoeuvre (on the street: turn in at once, or first swing out or back up
+    straight when a planter closes the lane beside the car). One episode gives about 10 such frames of about 150,
+    and a probe of the round-5 checkpoint on its own training data found it predicts the majority first steer on
+    16 % of the first frames of the episodes that start beside a lane-end planter (``docs/benchmark.md``,
+    session 8). 1 = off."""
+    start_loss_seconds: float = 1.0
+    """Length (s from the episode's first frame) of the window ``start_loss_weight`` applies to."""
     yield_radius_m: float = 6.0
     """Pedestrian distance (m, ego centre to pedestrian centre) below which a full brake counts as yielding."""
     ped_loss_weight: float = 1.0
@@ -237,6 +246,7 @@ class ParkformerConfig(PreTrainedConfig):
             "yield_loss_weight",
             "near_pedestrian_loss_weight",
             "go_loss_weight",
+            "start_loss_weight",
         ):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
@@ -245,6 +255,8 @@ class ParkformerConfig(PreTrainedConfig):
                 f"ego_state_knockout {self.ego_state_knockout} must be a subset of ego_state_indices "
                 f"{self.ego_state_indices}"
             )
+        if self.start_loss_seconds <= 0:
+            raise ValueError(f"start_loss_seconds must be > 0, got {self.start_loss_seconds}")
         if self.standstill_speed <= 0:
             raise ValueError(f"standstill_speed must be > 0, got {self.standstill_speed}")
         if self.yield_radius_m <= 0:

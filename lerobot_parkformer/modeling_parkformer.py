@@ -652,8 +652,8 @@ class ParkformerPolicy(PreTrainedPolicy):
     # --- training ----------------------------------------------------------------------------------------
     def _sample_weights(self, batch: dict[str, Tensor], actions: Tensor) -> Tensor:
         """Per-sample weight (B,) of the control loss: the product of ``hold_loss_weight``,
-        ``near_pedestrian_loss_weight``, ``yield_loss_weight`` and ``go_loss_weight`` where each applies (see the
-        config).
+        ``near_pedestrian_loss_weight``, ``yield_loss_weight``, ``go_loss_weight`` and ``start_loss_weight`` where
+        each applies (see the config).
 
         actions: (B, T+1, 3) the target chunk in env units.
         """
@@ -664,6 +664,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             and cfg.yield_loss_weight == 1.0
             and cfg.near_pedestrian_loss_weight == 1.0
             and cfg.go_loss_weight == 1.0
+            and cfg.start_loss_weight == 1.0
         ):
             return weight
         brake = actions[..., 0] <= float(self.model.tokenizer.axis_values(0).min()) + 1e-6  # (B, T+1)
@@ -695,6 +696,16 @@ class ParkformerPolicy(PreTrainedPolicy):
             speed = batch[OBS_STATE][:, 0].float() * std + mean  # undo MEAN_STD normalization, m/s
             pull_away = (speed.abs() < cfg.standstill_speed) & ~brake[:, 0]
             weight = torch.where(pull_away, weight * cfg.go_loss_weight, weight)
+        if cfg.start_loss_weight != 1.0:
+            if "timestamp" not in batch:
+                raise ValueError(
+                    "start_loss_weight needs the batch's 'timestamp' (seconds since the episode's first frame, "
+                    "which LeRobotDataset items carry) to find the episode starts"
+                )
+            t = torch.as_tensor(batch["timestamp"], device=weight.device).reshape(-1).float()  # (B,)
+            # The 1e-4 keeps the frame at exactly start_loss_seconds out despite float32 timestamps.
+            start = t < cfg.start_loss_seconds - 1e-4
+            weight = torch.where(start, weight * cfg.start_loss_weight, weight)
         return weight
 
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict[str, float]]:

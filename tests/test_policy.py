@@ -301,6 +301,33 @@ def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
         blind.forward(batch)
 
 
+def test_start_loss_weight_reweights_the_first_second_of_an_episode():
+    torch.manual_seed(0)
+    policy = _policy()
+    policy.eval()
+    batch = synthetic_batch(3)
+    batch[ACTION][:, :, 0] = 0.5
+    memory, _ = policy.model.encode(batch, with_future=True)
+    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
+    logits = policy.model.decoder(tokens[:, :-1], memory)
+    per_sample = torch.nn.functional.cross_entropy(
+        logits.transpose(1, 2), tokens[:, 1:], reduction="none"
+    ).mean(1)
+    policy.config.start_loss_weight = 3.0
+    # Without the timestamps the starts cannot be told: a clear error, not a silent no-op.
+    with pytest.raises(ValueError, match="start_loss_weight needs the batch's 'timestamp'"):
+        policy.forward(batch)
+    # Frames 0 and 9 (0.0 s, 0.9 s) are in the first second; frame 10 (1.0 s, as float32) is not.
+    batch["timestamp"] = torch.tensor([0.0, 0.9, 1.0], dtype=torch.float32)
+    _, info = policy.forward(batch)
+    expected = (3.0 * per_sample[0] + 3.0 * per_sample[1] + per_sample[2]) / 7.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    policy.config.start_loss_seconds = 0.5
+    _, info = policy.forward(batch)
+    expected = (3.0 * per_sample[0] + per_sample[1] + per_sample[2]) / 5.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+
+
 def test_negative_loss_weights_are_rejected():
     with pytest.raises(ValueError, match="yield_loss_weight"):
         ParkformerConfig(yield_loss_weight=-1.0)
@@ -310,6 +337,10 @@ def test_negative_loss_weights_are_rejected():
         ParkformerConfig(yield_radius_m=0.0)
     with pytest.raises(ValueError, match="go_loss_weight"):
         ParkformerConfig(go_loss_weight=-1.0)
+    with pytest.raises(ValueError, match="start_loss_weight"):
+        ParkformerConfig(start_loss_weight=-1.0)
+    with pytest.raises(ValueError, match="start_loss_seconds"):
+        ParkformerConfig(start_loss_seconds=0.0)
 
 
 def test_ego_state_knockout_removes_the_entry_from_the_policy():
