@@ -310,6 +310,22 @@ class ControlDecoder(nn.Module):
 # ---------------------------------------------------------------------------------------------------------------
 
 
+def _widen_for_goal_channel(module: nn.Module, state_dict: dict, prefix: str, *args: Any) -> None:
+    """Load-state-dict pre-hook of a ``goal_fusion="concat"`` BEV encoder: a first-conv weight with one input
+    channel fewer (a cross-attention checkpoint's, whose BEV has no goal channel) gets a zero weight for the goal
+    channel, so the encoder starts out computing what the checkpoint's did and the fine-tune learns the goal
+    channel's weights (the "target concat" removal fine-tune of ``docs/benchmark.md``, session 8). Any other
+    mismatch is left for ``load_state_dict`` to report.
+    """
+    key = f"{prefix}net.0.0.weight"  # BevEncoder.net[0] is ConvBNReLU, whose [0] is the Conv2d
+    weight = state_dict.get(key)
+    expected = module.net[0][0].weight.shape  # (c_out, c_in, k, k)
+    if weight is not None and weight.ndim == 4 and weight.shape[1] == expected[1] - 1:
+        pad = weight.new_zeros(weight.shape[0], 1, *weight.shape[2:])
+        state_dict[key] = torch.cat([weight, pad], dim=1)
+        logger.info("Target concat: the checkpoint's BEV encoder gets a zero-initialised goal channel")
+
+
 class ParkformerModel(nn.Module):
     """Perception + goal + motion + fusion encoder + control decoder (see the module docstring for shapes)."""
 
@@ -355,6 +371,8 @@ class ParkformerModel(nn.Module):
             self.register_buffer("cell_y", torch.tensor(ys, dtype=torch.float32), persistent=False)
 
         self.bev_encoder = BevEncoder(bev_in, config.bev_channels, config.d_model, config.token_grid)
+        if config.goal_fusion == "concat":
+            self.bev_encoder.register_load_state_dict_pre_hook(_widen_for_goal_channel)
         self.register_buffer(
             "bev_pe", sincos_2d(config.token_grid, config.token_grid, config.d_model), persistent=False
         )

@@ -328,6 +328,23 @@ def test_start_loss_weight_reweights_the_first_second_of_an_episode():
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
 
 
+def test_a_target_concat_policy_warm_starts_from_a_cross_attention_checkpoint():
+    cross = _policy()
+    concat = _policy(goal_fusion="concat")
+    missing, unexpected = concat.load_state_dict(cross.state_dict(), strict=False)
+    assert missing == []
+    assert unexpected and all(k.startswith("model.goal_attn.") for k in unexpected)
+    w_cross = cross.model.bev_encoder.net[0][0].weight
+    w_concat = concat.model.bev_encoder.net[0][0].weight
+    assert w_concat.shape[1] == w_cross.shape[1] + 1
+    torch.testing.assert_close(w_concat[:, :-1], w_cross)
+    assert torch.count_nonzero(w_concat[:, -1]) == 0  # the goal channel starts with no say
+    # A same-shape state dict (a concat checkpoint) loads as it is.
+    again = _policy(goal_fusion="concat")
+    again.load_state_dict(concat.state_dict())
+    torch.testing.assert_close(again.model.bev_encoder.net[0][0].weight, w_concat)
+
+
 def test_negative_loss_weights_are_rejected():
     with pytest.raises(ValueError, match="yield_loss_weight"):
         ParkformerConfig(yield_loss_weight=-1.0)
