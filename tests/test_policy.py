@@ -382,6 +382,22 @@ def test_ego_state_knockout_removes_the_entry_from_the_policy():
         ParkformerConfig(ego_state_indices=[0, 2, 3], ego_state_knockout=[1])
 
 
+def test_the_papers_ego_state_reads_speed_and_acceleration_only():
+    paper = _policy(ego_state_indices=[0, 1])
+    paper.eval()
+    assert paper.model.motion.ego_mlp.net[0].in_features == 2
+    batch = synthetic_batch(2)
+    other = {k: v.clone() if torch.is_tensor(v) else v for k, v in batch.items()}
+    other[OBS_STATE][:, 2:] += 3.0  # another steer angle and gear: not inputs
+    faster = {k: v.clone() if torch.is_tensor(v) else v for k, v in batch.items()}
+    faster[OBS_STATE][:, 0] += 3.0
+    with torch.no_grad():
+        assert (paper.model.encode(batch)[0] - paper.model.encode(other)[0]).abs().max() < 1e-6
+        assert (paper.model.encode(batch)[0] - paper.model.encode(faster)[0]).abs().max() > 1e-4
+    loss, _ = paper.forward(batch)
+    assert torch.isfinite(loss)
+
+
 def _ped_loss(policy, batch):
     from lerobot_parkformer.pedestrian import trajectory_loss
 
