@@ -175,10 +175,10 @@ class ParkformerConfig(PreTrainedConfig):
     start_loss_weight: float = 1.0
     """Weight of the control loss on an episode's first ``start_loss_seconds`` (the batch's ``timestamp``): the
     moments the expert chooses its manoeuvre (on the street: turn in at once, or first swing out or back up
-    straight when a planter closes the lane beside the car). One episode gives about 10 such frames of about 150,
-    and a probe of the round-5 checkpoint on its own training data found it predicts the majority first steer on
-    16 % of the first frames of the episodes that start beside a lane-end planter (``docs/benchmark.md``,
-    session 8). 1 = off."""
+    straight when a planter closes the lane beside the car). One episode gives about 10 such frames of about 150.
+    ``bench/start_probe.py`` found the round-5 default answers the first frame of every street episode that
+    starts beside a lane-end planter with the usual turn-in (13 % agreement with the expert, on its own training
+    data), and a weight of 5 did not change that (``docs/benchmark.md``, session 8). 1 = off."""
     start_loss_seconds: float = 1.0
     """Length (s from the episode's first frame) of the window ``start_loss_weight`` applies to."""
     yield_radius_m: float = 6.0
