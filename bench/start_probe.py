@@ -124,19 +124,21 @@ def main(argv: list[str] | None = None) -> int:
         if not sel:
             continue
         starts = [int(ds.meta.episodes[ep]["dataset_from_index"]) for ep in sel]
+        # Each episode's frames 0, 1 and FRAMES, read once.
+        frames = [{t: ds[f0 + t] for t in sorted({0, 1, *FRAMES})} for f0 in starts]
         frame_agree = {
-            t: float(np.mean([agrees(predict(ds[f0 + t]), ds[f0 + t]["action"].numpy()) for f0 in starts]))
+            t: float(np.mean([agrees(predict(fr[t]), fr[t]["action"].numpy()) for fr in frames]))
             for t in FRAMES
         }
         swap_agree = {}
         for swap in SWAPS:
             hits = []
-            for f0 in starts:
-                item, state = ds[f0], ds[f0]["observation.state"].clone()
-                state[list(swap)] = ds[f0 + 1]["observation.state"][list(swap)]
-                hits.append(agrees(predict(item, state), item["action"].numpy()))
+            for fr in frames:
+                state = fr[0]["observation.state"].clone()
+                state[list(swap)] = fr[1]["observation.state"][list(swap)]
+                hits.append(agrees(predict(fr[0], state), fr[0]["action"].numpy()))
             swap_agree[",".join(STATE_NAMES[i] for i in swap)] = float(np.mean(hits))
-        labels = [float(ds[f0]["action"][1]) for f0 in starts]
+        labels = [float(fr[0]["action"][1]) for fr in frames]
         out["groups"][name] = {
             "episodes": len(sel),
             "episodes_all_offsets": len(items),

@@ -237,6 +237,14 @@ def test_hold_loss_weight_reweights_full_brake_chunks():
     torch.testing.assert_close(info["ctrl_loss"], sample_ce.item(), rtol=1e-5, atol=1e-5)
 
 
+def _per_sample_ctrl_loss(policy, batch):
+    """(B,) unweighted control CE per sample (every synthetic sample has the same number of tokens)."""
+    memory, _ = policy.model.encode(batch, with_future=True)
+    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
+    logits = policy.model.decoder(tokens[:, :-1], memory)
+    return torch.nn.functional.cross_entropy(logits.transpose(1, 2), tokens[:, 1:], reduction="none").mean(1)
+
+
 def test_yield_loss_weight_reweights_braking_near_pedestrians():
     torch.manual_seed(0)
     policy = _policy()
@@ -250,12 +258,7 @@ def test_yield_loss_weight_reweights_braking_near_pedestrians():
     peds[1, 0, -1] = torch.tensor([10.0, 0.0, 0, 0, 0, 0, 1.0])
     peds[2, 0, -1] = torch.tensor([1.0, 1.0, 0, 0, 0, 0, 1.0])  # close, but sample 2 does not brake
     batch[OBS_PEDESTRIANS] = peds
-    memory, _ = policy.model.encode(batch, with_future=True)
-    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
-    logits = policy.model.decoder(tokens[:, :-1], memory)
-    per_sample = torch.nn.functional.cross_entropy(
-        logits.transpose(1, 2), tokens[:, 1:], reduction="none"
-    ).mean(1)  # (3,) every sample has the same number of tokens
+    per_sample = _per_sample_ctrl_loss(policy, batch)
     policy.config.yield_loss_weight = 4.0
     _, info = policy.forward(batch)
     expected = (4.0 * per_sample[0] + per_sample[1] + per_sample[2]) / 6.0
@@ -284,12 +287,7 @@ def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
     state = batch[OBS_STATE]
     state[:, 0] = (torch.tensor([0.0, 0.0, 1.0]) - 0.5) / 2.0  # normalized speeds of 0, 0 and 1 m/s
     batch[ACTION][1, 0, 0] = -1.0  # sample 1 stands and keeps braking: a hold, not a go
-    memory, _ = policy.model.encode(batch, with_future=True)
-    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
-    logits = policy.model.decoder(tokens[:, :-1], memory)
-    per_sample = torch.nn.functional.cross_entropy(
-        logits.transpose(1, 2), tokens[:, 1:], reduction="none"
-    ).mean(1)
+    per_sample = _per_sample_ctrl_loss(policy, batch)
     policy.config.go_loss_weight = 3.0
     _, info = policy.forward(batch)
     # Only sample 0 stands (raw speed 0 m/s after undoing the normalization) and does not brake.
@@ -307,12 +305,7 @@ def test_start_loss_weight_reweights_the_first_second_of_an_episode():
     policy.eval()
     batch = synthetic_batch(3)
     batch[ACTION][:, :, 0] = 0.5
-    memory, _ = policy.model.encode(batch, with_future=True)
-    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
-    logits = policy.model.decoder(tokens[:, :-1], memory)
-    per_sample = torch.nn.functional.cross_entropy(
-        logits.transpose(1, 2), tokens[:, 1:], reduction="none"
-    ).mean(1)
+    per_sample = _per_sample_ctrl_loss(policy, batch)
     policy.config.start_loss_weight = 3.0
     # Without the timestamps the starts cannot be told: a clear error, not a silent no-op.
     with pytest.raises(ValueError, match="start_loss_weight needs the batch's 'timestamp'"):
