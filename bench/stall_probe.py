@@ -1,0 +1,143 @@
+"""Why does a ParkFormer checkpoint time out? The stall probe.
+
+Protocol runs with the policy driving alone while the expert labels every step (the DAgger driver, expert share 0,
+as ``bench/yield_probe.py closed-loop``). For every run that ends on the 30 s timeout, the last ``--window`` steps
+are read: how many of them the car stood still, and on those standing steps what the expert's label said (pull
+away forward, pull away in reverse, or hold the brake) against what the policy did. A policy that stalls at a gear
+change stands with the brake on where the expert would pull away, usually in the other gear.
+
+    OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1 python bench/stall_probe.py /tmp/pf_c01/checkpoints/last/pretrained_model \\
+        --scenario perpendicular --every 8
+
+Prints a small table and writes JSON with ``--output``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+STANDING_SPEED = 0.05
+"""|speed| (m/s) below which a step counts as standing still."""
+
+
+def stall_summary(speed: np.ndarray, expert: np.ndarray, policy: np.ndarray) -> dict[str, int]:
+    """Counts over the steps of one run's tail.
+
+    speed (T,) m/s, expert (T, 3) and policy (T, 3) controls (throttle_brake, steer, reverse) -> counts of standing
+    steps, of standing steps where the expert pulls away (throttle > 0) forward / in reverse or holds, where the
+    policy holds (throttle <= 0) and where both the expert pulls away and the policy asks for the other gear.
+    """
+    speed = np.asarray(speed, dtype=np.float64)
+    expert = np.asarray(expert, dtype=np.float64)
+    policy = np.asarray(policy, dtype=np.float64)
+    if expert.shape != policy.shape or expert.shape != (len(speed), 3):
+        raise ValueError(
+            f"speed (T,), expert and policy (T, 3) expected, got {speed.shape}, {expert.shape}, {policy.shape}"
+        )
+    standing = np.abs(speed) < STANDING_SPEED
+    expert_go = standing & (expert[:, 0] > 0)
+    expert_reverse = expert[:, 2] > 0.5
+    policy_reverse = policy[:, 2] > 0.5
+    return {
+        "steps": int(len(speed)),
+        "standing": int(standing.sum()),
+        "expert_go_forward": int((expert_go & ~expert_reverse).sum()),
+        "expert_go_reverse": int((expert_go & expert_reverse).sum()),
+        "expert_hold": int((standing & (expert[:, 0] <= 0)).sum()),
+        "policy_hold": int((standing & (policy[:, 0] <= 0)).sum()),
+        "expert_go_policy_hold": int((expert_go & (policy[:, 0] <= 0)).sum()),
+        "expert_go_other_gear": int((expert_go & (expert_reverse != policy_reverse)).sum()),
+    }
+
+
+def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
+    import gymnasium as gym
+
+    import gym_parking  # noqa: F401
+    from lerobot_parkformer.benchmark.protocol import make_runs
+    from lerobot_parkformer.benchmark.runner import env_config_for
+    from lerobot_parkformer.dagger import DaggerDriver
+
+    runs = make_runs(args.scenario, quick=args.quick)[args.offset :: args.every]
+    driver = DaggerDriver(args.checkpoint, expert_share=0.0)
+    cfg = env_config_for(args.checkpoint, args.scenario)
+    env = gym.make(cfg.gym_id, disable_env_checker=cfg.disable_env_checker, **cfg.gym_kwargs)
+    max_steps = int(cfg.episode_length)
+    outcomes: dict[str, int] = {}
+    stalls = []
+    t0 = time.perf_counter()
+    for run in runs:
+        driver.seed_episode(run.seed)
+        obs, info = env.reset(seed=run.seed, options=run.reset_options())
+        driver.reset(env)
+        speeds, labels, actions = [], [], []
+        done = False
+        while not done:
+            speeds.append(float(obs["agent_pos"][0]))
+            labels.append(driver.act(obs))  # the expert's label; the policy's action is executed
+            action = driver.executed_action()
+            actions.append(action)
+            obs, _, terminated, truncated, info = env.step(action)
+            done = terminated or truncated or len(actions) >= max_steps
+        term = info.get("termination") or "timeout"
+        outcomes[term] = outcomes.get(term, 0) + 1
+        if term == "timeout":
+            w = args.window
+            summary = stall_summary(np.array(speeds[-w:]), np.array(labels[-w:]), np.array(actions[-w:]))
+            stalls.append({"seed": run.seed, "target_slot": run.target_slot, **summary})
+    total = {
+        k: int(sum(s[k] for s in stalls))
+        for k in stall_summary(np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)))
+    }
+    n_standing = sum(1 for s in stalls if s["standing"] >= 0.8 * s["steps"])
+    out = {
+        "checkpoint": str(args.checkpoint),
+        "scenario": args.scenario,
+        "runs": len(runs),
+        "outcomes": outcomes,
+        "timeouts": len(stalls),
+        "timeouts_standing_80pct_of_window": n_standing,
+        "window_steps": args.window,
+        "totals_over_timeout_windows": total,
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "stalls": stalls,
+    }
+    st = max(total["standing"], 1)
+    print(
+        f"{args.scenario}: {len(runs)} runs {outcomes}; {len(stalls)} timeouts, {n_standing} of them standing for "
+        f">= 80 % of the last {args.window} steps. On their {total['standing']} standing steps the expert pulls away "
+        f"forward on {100 * total['expert_go_forward'] / st:.1f} %, in reverse on "
+        f"{100 * total['expert_go_reverse'] / st:.1f} %, holds on {100 * total['expert_hold'] / st:.1f} %; the "
+        f"policy holds on {100 * total['policy_hold'] / st:.1f} % (on {total['expert_go_policy_hold']} steps where "
+        f"the expert pulls away), and asks for the other gear than the expert on {total['expert_go_other_gear']} "
+        "of the expert's pull-away steps."
+    )
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("checkpoint", type=Path)
+    p.add_argument("--scenario", choices=("perpendicular", "parallel"), default="perpendicular")
+    p.add_argument("--quick", action="store_true", help="the quick protocol's runs")
+    p.add_argument("--every", type=int, default=1, help="every n-th protocol run")
+    p.add_argument(
+        "--offset", type=int, default=0, help="first protocol run (with --every: a share of the runs)"
+    )
+    p.add_argument("--window", type=int, default=100, help="last steps of a timeout inspected (100 = 10 s)")
+    p.add_argument("--output", type=Path, help="write the result as JSON here")
+    args = p.parse_args(argv)
+    result = stall_probe(args)
+    if args.output:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        args.output.write_text(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main()
