@@ -57,40 +57,19 @@ def stall_summary(speed: np.ndarray, expert: np.ndarray, policy: np.ndarray) -> 
 
 
 def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
-    import gymnasium as gym
+    from labelled_rollouts import labelled_runs
 
-    import gym_parking  # noqa: F401
-    from lerobot_parkformer.benchmark.protocol import make_runs
-    from lerobot_parkformer.benchmark.runner import env_config_for
-    from lerobot_parkformer.dagger import DaggerDriver
-
-    runs = make_runs(args.scenario, quick=args.quick)[args.offset :: args.every]
-    driver = DaggerDriver(args.checkpoint, expert_share=0.0)
-    cfg = env_config_for(args.checkpoint, args.scenario)
-    env = gym.make(cfg.gym_id, disable_env_checker=cfg.disable_env_checker, **cfg.gym_kwargs)
-    max_steps = int(cfg.episode_length)
     outcomes: dict[str, int] = {}
     stalls = []
+    n_runs = 0
     t0 = time.perf_counter()
-    for run in runs:
-        driver.seed_episode(run.seed)
-        obs, info = env.reset(seed=run.seed, options=run.reset_options())
-        driver.reset(env)
-        speeds, labels, actions = [], [], []
-        done = False
-        while not done:
-            speeds.append(float(obs["agent_pos"][0]))
-            labels.append(driver.act(obs))  # the expert's label; the policy's action is executed
-            action = driver.executed_action()
-            actions.append(action)
-            obs, _, terminated, truncated, info = env.step(action)
-            done = terminated or truncated or len(actions) >= max_steps
-        term = info.get("termination") or "timeout"
-        outcomes[term] = outcomes.get(term, 0) + 1
-        if term == "timeout":
+    for lr in labelled_runs(args.checkpoint, args.scenario, args.quick, args.every, args.offset):
+        n_runs += 1
+        outcomes[lr.termination] = outcomes.get(lr.termination, 0) + 1
+        if lr.termination == "timeout":
             w = args.window
-            summary = stall_summary(np.array(speeds[-w:]), np.array(labels[-w:]), np.array(actions[-w:]))
-            stalls.append({"seed": run.seed, "target_slot": run.target_slot, **summary})
+            summary = stall_summary(lr.speed[-w:], lr.label[-w:], lr.action[-w:])
+            stalls.append({"seed": lr.run.seed, "target_slot": lr.run.target_slot, **summary})
     total = {
         k: int(sum(s[k] for s in stalls))
         for k in stall_summary(np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)))
@@ -99,7 +78,7 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
     out = {
         "checkpoint": str(args.checkpoint),
         "scenario": args.scenario,
-        "runs": len(runs),
+        "runs": n_runs,
         "outcomes": outcomes,
         "timeouts": len(stalls),
         "timeouts_standing_80pct_of_window": n_standing,
@@ -110,7 +89,7 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
     }
     st = max(total["standing"], 1)
     print(
-        f"{args.scenario}: {len(runs)} runs {outcomes}; {len(stalls)} timeouts, {n_standing} of them standing for "
+        f"{args.scenario}: {n_runs} runs {outcomes}; {len(stalls)} timeouts, {n_standing} of them standing for "
         f">= 80 % of the last {args.window} steps. On their {total['standing']} standing steps the expert pulls away "
         f"forward on {100 * total['expert_go_forward'] / st:.1f} %, in reverse on "
         f"{100 * total['expert_go_reverse'] / st:.1f} %, holds on {100 * total['expert_hold'] / st:.1f} %; the "

@@ -134,49 +134,28 @@ def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
 
 # ----------------------------------------------------------------------------------------- closed-loop probe
 def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
-    import gymnasium as gym
+    from labelled_rollouts import labelled_runs
 
-    import gym_parking  # noqa: F401
-    from lerobot_parkformer.benchmark.protocol import make_runs
-    from lerobot_parkformer.benchmark.runner import env_config_for
-    from lerobot_parkformer.dagger import DaggerDriver
-
-    runs = make_runs(args.scenario, quick=args.quick)[args.offset :: args.every]
-    driver = DaggerDriver(args.checkpoint, expert_share=0.0)
-    cfg = env_config_for(args.checkpoint, args.scenario)
-    env = gym.make(cfg.gym_id, disable_env_checker=cfg.disable_env_checker, **cfg.gym_kwargs)
-    max_steps = int(cfg.episode_length)
     outcomes: dict[str, int] = {}
     hits = []
+    n_runs = 0
     t0 = time.perf_counter()
-    for run in runs:
-        driver.seed_episode(run.seed)
-        obs, info = env.reset(seed=run.seed, options=run.reset_options())
-        driver.reset(env)
-        guard: list[bool] = []
-        policy_brake: list[bool] = []
-        done = False
-        while not done:
-            holds = driver.expert.holds
-            driver.act(obs)  # the expert's label; the policy's action is executed
-            action = driver.executed_action()
-            guard.append(driver.expert.holds > holds)
-            policy_brake.append(bool(action[0] <= BRAKE))
-            obs, _, terminated, truncated, info = env.step(action)
-            done = terminated or truncated or len(guard) >= max_steps
-        term = info.get("termination") or "timeout"
+    for lr in labelled_runs(args.checkpoint, args.scenario, args.quick, args.every, args.offset):
+        n_runs += 1
+        term = lr.termination
         outcomes[term] = outcomes.get(term, 0) + 1
-        if term == "collision" and any("pedestrian" in c for c in info.get("collided_with", [])):
-            g = np.array(guard[-args.window :])
-            b = np.array(policy_brake[-args.window :])
+        if term == "collision" and any("pedestrian" in c for c in lr.info.get("collided_with", [])):
+            policy_brake = lr.action[:, 0] <= BRAKE
+            g = lr.guard[-args.window :]
+            b = policy_brake[-args.window :]
             # How long before the collision the expert's guard first said hold (within the run).
-            held_steps = [i for i, x in enumerate(guard) if x]
-            lead = (len(guard) - held_steps[0]) if held_steps else 0
+            held_steps = np.flatnonzero(lr.guard)
+            lead = (len(lr.guard) - held_steps[0]) if len(held_steps) else 0
             hits.append(
                 {
-                    "seed": run.seed,
-                    "target_slot": run.target_slot,
-                    "steps": len(guard),
+                    "seed": lr.run.seed,
+                    "target_slot": lr.run.target_slot,
+                    "steps": len(lr.guard),
                     "guard_steps_in_window": int(g.sum()),
                     "policy_brake_when_guard": int((g & b).sum()),
                     "first_guard_steps_before_collision": int(lead),
@@ -191,7 +170,7 @@ def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
     out = {
         "checkpoint": str(args.checkpoint),
         "scenario": args.scenario,
-        "runs": len(runs),
+        "runs": n_runs,
         "outcomes": outcomes,
         "pedestrian_collisions": len(hits),
         "guard_held_10_steps_or_more": n_guarded,
@@ -201,7 +180,7 @@ def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
         "collisions": hits,
     }
     print(
-        f"{args.scenario}: {len(runs)} runs {outcomes}; {len(hits)} end on a pedestrian; in {n_guarded} of them the "
+        f"{args.scenario}: {n_runs} runs {outcomes}; {len(hits)} end on a pedestrian; in {n_guarded} of them the "
         f"expert's guard said hold for >= 10 of the last {args.window} steps (1 s); in {n_ignored} the policy braked "
         f"on at most 20 % of the guard's hold steps."
     )

@@ -1,0 +1,74 @@
+"""Protocol runs driven by a policy alone while the expert labels every step: the loop the closed-loop probes share.
+
+``bench/yield_probe.py closed-loop`` and ``bench/stall_probe.py`` both drive the benchmark's runs with the DAgger
+driver at expert share 0 (the policy's action is executed, the expert's label is recorded) and then read different
+things from each run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+@dataclass
+class LabelledRun:
+    """One protocol run: per step (T of them) the ego speed, the expert's label, the executed policy action and
+    whether the expert's pedestrian guard said hold on that step; plus the final ``info`` and its termination."""
+
+    run: Any
+    termination: str
+    info: dict[str, Any]
+    speed: np.ndarray
+    """(T,) m/s, the observation the step acted on."""
+    label: np.ndarray
+    """(T, 3) the expert's control."""
+    action: np.ndarray
+    """(T, 3) the policy's control (executed)."""
+    guard: np.ndarray
+    """(T,) bool, the expert's pedestrian guard held on this step."""
+
+
+def labelled_runs(
+    checkpoint: Path, scenario: str, quick: bool = False, every: int = 1, offset: int = 0
+) -> Iterator[LabelledRun]:
+    """Drive every ``every``-th protocol run of ``scenario`` from ``offset`` with ``checkpoint``, expert labelling."""
+    import gymnasium as gym
+
+    import gym_parking  # noqa: F401
+    from lerobot_parkformer.benchmark.protocol import make_runs
+    from lerobot_parkformer.benchmark.runner import env_config_for
+    from lerobot_parkformer.dagger import DaggerDriver
+
+    runs = make_runs(scenario, quick=quick)[offset::every]
+    driver = DaggerDriver(checkpoint, expert_share=0.0)
+    cfg = env_config_for(checkpoint, scenario)
+    env = gym.make(cfg.gym_id, disable_env_checker=cfg.disable_env_checker, **cfg.gym_kwargs)
+    max_steps = int(cfg.episode_length)
+    for run in runs:
+        driver.seed_episode(run.seed)
+        obs, info = env.reset(seed=run.seed, options=run.reset_options())
+        driver.reset(env)
+        speed, label, action, guard = [], [], [], []
+        done = False
+        while not done:
+            holds = driver.expert.holds
+            speed.append(float(obs["agent_pos"][0]))
+            label.append(driver.act(obs))  # the expert's label; the policy's action is executed
+            guard.append(driver.expert.holds > holds)
+            action.append(driver.executed_action())
+            obs, _, terminated, truncated, info = env.step(action[-1])
+            done = terminated or truncated or len(action) >= max_steps
+        yield LabelledRun(
+            run=run,
+            termination=info.get("termination") or "timeout",
+            info=info,
+            speed=np.array(speed),
+            label=np.array(label),
+            action=np.array(action),
+            guard=np.array(guard, dtype=bool),
+        )
