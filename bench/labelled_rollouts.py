@@ -31,12 +31,24 @@ class LabelledRun:
     """(T, 3) the policy's control (executed)."""
     guard: np.ndarray
     """(T,) bool, the expert's pedestrian guard held on this step."""
+    go_prob: np.ndarray | None = None
+    """(T,) the policy's probability of a throttle as its next pedal, on standing steps (NaN elsewhere); only with
+    ``go_prob=True``."""
 
 
 def labelled_runs(
-    checkpoint: Path, scenario: str, quick: bool = False, every: int = 1, offset: int = 0
+    checkpoint: Path,
+    scenario: str,
+    quick: bool = False,
+    every: int = 1,
+    offset: int = 0,
+    go_prob: bool = False,
+    standing_speed: float = 0.05,
 ) -> Iterator[LabelledRun]:
-    """Drive every ``every``-th protocol run of ``scenario`` from ``offset`` with ``checkpoint``, expert labelling."""
+    """Drive every ``every``-th protocol run of ``scenario`` from ``offset`` with ``checkpoint``, expert labelling.
+
+    ``go_prob``: also read the policy's probability of pulling away on every step where |speed| < ``standing_speed``
+    (one extra forward pass on those steps; the executed actions are unchanged)."""
     import gymnasium as gym
 
     import gym_parking  # noqa: F401
@@ -53,11 +65,14 @@ def labelled_runs(
         driver.seed_episode(run.seed)
         obs, info = env.reset(seed=run.seed, options=run.reset_options())
         driver.reset(env)
-        speed, label, action, guard = [], [], [], []
+        speed, label, action, guard, probs = [], [], [], [], []
         done = False
         while not done:
             holds = driver.expert.holds
             speed.append(float(obs["agent_pos"][0]))
+            if go_prob:
+                standing = abs(speed[-1]) < standing_speed
+                probs.append(driver.policy_go_probability(obs) if standing else float("nan"))
             label.append(driver.act(obs))  # the expert's label; the policy's action is executed
             guard.append(driver.expert.holds > holds)
             action.append(driver.executed_action())
@@ -71,4 +86,5 @@ def labelled_runs(
             label=np.array(label),
             action=np.array(action),
             guard=np.array(guard, dtype=bool),
+            go_prob=np.array(probs) if go_prob else None,
         )

@@ -26,12 +26,21 @@ STANDING_SPEED = 0.05
 """|speed| (m/s) below which a step counts as standing still."""
 
 
-def stall_summary(speed: np.ndarray, expert: np.ndarray, policy: np.ndarray) -> dict[str, int]:
+GO_PROB_LEVEL = 0.25
+"""A pull-away probability the probe counts as "the network hesitated" (greedy decoding still brakes below 0.5)."""
+
+
+def stall_summary(
+    speed: np.ndarray, expert: np.ndarray, policy: np.ndarray, go_prob: np.ndarray | None = None
+) -> dict[str, float]:
     """Counts over the steps of one run's tail.
 
     speed (T,) m/s, expert (T, 3) and policy (T, 3) controls (throttle_brake, steer, reverse) -> counts of standing
     steps, of standing steps where the expert pulls away (throttle > 0) forward / in reverse or holds, where the
     policy holds (throttle <= 0) and where both the expert pulls away and the policy asks for the other gear.
+    With ``go_prob`` (T,) (the policy's probability of a throttle as its next pedal, NaN where not read) also, over
+    the standing steps where the expert pulls away and the policy holds: the sum of that probability and how many
+    steps have it >= ``GO_PROB_LEVEL``.
     """
     speed = np.asarray(speed, dtype=np.float64)
     expert = np.asarray(expert, dtype=np.float64)
@@ -44,7 +53,7 @@ def stall_summary(speed: np.ndarray, expert: np.ndarray, policy: np.ndarray) -> 
     expert_go = standing & (expert[:, 0] > 0)
     expert_reverse = expert[:, 2] > 0.5
     policy_reverse = policy[:, 2] > 0.5
-    return {
+    out: dict[str, float] = {
         "steps": int(len(speed)),
         "standing": int(standing.sum()),
         "expert_go_forward": int((expert_go & ~expert_reverse).sum()),
@@ -54,6 +63,16 @@ def stall_summary(speed: np.ndarray, expert: np.ndarray, policy: np.ndarray) -> 
         "expert_go_policy_hold": int((expert_go & (policy[:, 0] <= 0)).sum()),
         "expert_go_other_gear": int((expert_go & (expert_reverse != policy_reverse)).sum()),
     }
+    if go_prob is not None:
+        go_prob = np.asarray(go_prob, dtype=np.float64)
+        if go_prob.shape != speed.shape:
+            raise ValueError(f"go_prob (T,) expected, got {go_prob.shape} for T = {len(speed)}")
+        sel = expert_go & (policy[:, 0] <= 0)
+        if np.isnan(go_prob[sel]).any():
+            raise ValueError("go_prob is NaN on a standing step where the expert pulls away")
+        out["go_prob_sum_expert_go_policy_hold"] = float(go_prob[sel].sum())
+        out["go_prob_ge_level_expert_go_policy_hold"] = int((go_prob[sel] >= GO_PROB_LEVEL).sum())
+    return out
 
 
 def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
@@ -63,17 +82,24 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
     stalls = []
     n_runs = 0
     t0 = time.perf_counter()
-    for lr in labelled_runs(args.checkpoint, args.scenario, args.quick, args.every, args.offset):
+    runs = labelled_runs(
+        args.checkpoint,
+        args.scenario,
+        args.quick,
+        args.every,
+        args.offset,
+        go_prob=True,
+        standing_speed=STANDING_SPEED,
+    )
+    for lr in runs:
         n_runs += 1
         outcomes[lr.termination] = outcomes.get(lr.termination, 0) + 1
         if lr.termination == "timeout":
             w = args.window
-            summary = stall_summary(lr.speed[-w:], lr.label[-w:], lr.action[-w:])
+            summary = stall_summary(lr.speed[-w:], lr.label[-w:], lr.action[-w:], lr.go_prob[-w:])
             stalls.append({"seed": lr.run.seed, "target_slot": lr.run.target_slot, **summary})
-    total = {
-        k: int(sum(s[k] for s in stalls))
-        for k in stall_summary(np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)))
-    }
+    keys = stall_summary(np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1))
+    total = {k: sum(s[k] for s in stalls) for k in keys}
     n_standing = sum(1 for s in stalls if s["standing"] >= 0.8 * s["steps"])
     out = {
         "checkpoint": str(args.checkpoint),
@@ -95,7 +121,9 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
         f"{100 * total['expert_go_reverse'] / st:.1f} %, holds on {100 * total['expert_hold'] / st:.1f} %; the "
         f"policy holds on {100 * total['policy_hold'] / st:.1f} % (on {total['expert_go_policy_hold']} steps where "
         f"the expert pulls away), and asks for the other gear than the expert on {total['expert_go_other_gear']} "
-        "of the expert's pull-away steps."
+        "of the expert's pull-away steps. On those pull-away steps where it holds, its mean probability of a "
+        f"throttle is {total['go_prob_sum_expert_go_policy_hold'] / max(total['expert_go_policy_hold'], 1):.3f} "
+        f"({total['go_prob_ge_level_expert_go_policy_hold']} steps at >= {GO_PROB_LEVEL})."
     )
     return out
 

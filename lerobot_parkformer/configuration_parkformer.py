@@ -21,7 +21,7 @@ from gym_parking.rig import CAMERA_NAMES, BevSpec
 PERCEPTIONS = ("cameras", "bev_gt")
 GOAL_FUSIONS = ("cross_attention", "concat")
 BACKBONES = ("compact", "efficientnet_b0", "efficientnet_b2", "efficientnet_b4")
-DECODINGS = ("greedy", "sample")
+DECODINGS = ("greedy", "sample", "pedal_mass")
 
 
 @PreTrainedConfig.register_subclass("parkformer")
@@ -145,7 +145,10 @@ class ParkformerConfig(PreTrainedConfig):
 
     # --- Decoding -----------------------------------------------------------------------------------------
     decoding: str = "greedy"
-    """"greedy" (argmax) or "sample" (softmax sampling with ``temperature``)."""
+    """"greedy" (argmax, E2E Parking's), "sample" (softmax sampling with ``temperature``) or "pedal_mass" (greedy,
+    except that each pedal token first picks throttle or brake/coast by the summed probability of its bins, then
+    the arg-max bin of that group: the full brake is one bin and a throttle is spread over several, so plain
+    arg-max brakes even when most of the mass says pull away; docs/policy.md "Decoding")."""
     temperature: float = 1.0
 
     # --- Losses -------------------------------------------------------------------------------------------

@@ -122,16 +122,29 @@ class DaggerDriver:
     def policy_action(self, obs: dict[str, Any]) -> np.ndarray:
         """The policy's (3,) control for one env observation, through the same processors as lerobot-eval."""
         import torch
-        from lerobot.envs import preprocess_observation
         from lerobot.utils.constants import ACTION
+
+        lp = self.loaded
+        observation = self._policy_batch(obs)
+        with torch.inference_mode():
+            action = lp.policy.select_action(observation)
+        action = lp.env_postprocessor({ACTION: lp.postprocessor(action)})[ACTION]
+        return action.to("cpu").numpy()[0].astype(np.float32)
+
+    def _policy_batch(self, obs: dict[str, Any]) -> dict[str, Any]:
+        """One env observation -> the policy's batch of one, through the same processors as lerobot-eval."""
+        from lerobot.envs import preprocess_observation
 
         from lerobot_parkformer.benchmark.runner import _stack_obs
 
         lp = self.loaded
         observation = preprocess_observation(_stack_obs([obs]))  # a batch of one, as the benchmark builds it
         observation["task"] = [self.task]
-        observation = lp.preprocessor(lp.env_preprocessor(observation))
+        return lp.preprocessor(lp.env_preprocessor(observation))
+
+    def policy_go_probability(self, obs: dict[str, Any]) -> float:
+        """The probability the policy gives to a throttle as its next pedal for ``obs`` (a probe; no state kept)."""
+        import torch
+
         with torch.inference_mode():
-            action = lp.policy.select_action(observation)
-        action = lp.env_postprocessor({ACTION: lp.postprocessor(action)})[ACTION]
-        return action.to("cpu").numpy()[0].astype(np.float32)
+            return float(self.loaded.policy.pedal_go_probability(self._policy_batch(obs))[0])

@@ -284,8 +284,15 @@ class ControlDecoder(nn.Module):
         sample: bool = False,
         temperature: float = 1.0,
         generator: torch.Generator | None = None,
+        go_ids: Tensor | None = None,
     ) -> Tensor:
-        """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens)."""
+        """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
+
+        ``go_ids`` (vocab,) bool, greedy only: at every pedal position (0, 3, 6, ...) first choose between pulling
+        (the ``go_ids``) and braking/coasting (the other pedal ids) by their summed probability, then the arg-max
+        id inside the chosen group. Plain arg-max over the bins favours the full-brake bin, which holds its mass in
+        one id, over a throttle whose mass is spread over several bins.
+        """
         b = memory.shape[0]
         mem_kv = [layer.memory_kv(memory) for layer in self.layers]
         caches: list[tuple[Tensor, Tensor] | None] = [None] * len(self.layers)
@@ -299,6 +306,11 @@ class ControlDecoder(nn.Module):
             if sample:
                 probs = torch.softmax(logits / temperature, dim=-1)
                 tok = torch.multinomial(probs, 1, generator=generator)[:, 0]
+            elif go_ids is not None and s % 3 == 0:
+                go = (torch.softmax(logits, dim=-1) * go_ids).sum(dim=-1) > 0.5
+                tok_go = logits.masked_fill(~go_ids, float("-inf")).argmax(dim=-1)
+                tok_stop = logits.masked_fill(go_ids, float("-inf")).argmax(dim=-1)
+                tok = torch.where(go, tok_go, tok_stop)
             else:
                 tok = logits.argmax(dim=-1)
             out.append(tok)
@@ -389,6 +401,11 @@ class ParkformerModel(nn.Module):
             layer, config.n_encoder_layers, norm=nn.LayerNorm(dim), enable_nested_tensor=False
         )
         self.tokenizer = ControlTokenizer(config.action_bins, config.n_future_steps)
+        # Ids of the throttle bins (> 0) of the pedal axis, for decoding="pedal_mass".
+        go_ids = torch.zeros(self.tokenizer.vocab_size, dtype=torch.bool)
+        lo, hi = self.tokenizer.id_range(0)
+        go_ids[lo:hi] = self.tokenizer.axis_values(0) > 0
+        self.register_buffer("go_ids", go_ids, persistent=False)
         self.decoder = ControlDecoder(
             self.tokenizer.vocab_size,
             self.tokenizer.seq_len,
@@ -474,8 +491,22 @@ class ParkformerModel(nn.Module):
             sample=self.config.decoding == "sample",
             temperature=self.config.temperature,
             generator=generator,
+            go_ids=self.go_ids if self.config.decoding == "pedal_mass" else None,
         )
         return tok.decode(ids)
+
+    @torch.no_grad()
+    def first_pedal_distribution(self, memory: Tensor) -> Tensor:
+        """memory (B, N, D) -> (B, n_throttle_brake) probabilities of the first control token (the next pedal).
+
+        Greedy decoding takes the arg-max of this distribution; the probes read how sure the network is (for
+        example of braking while the expert would pull away).
+        """
+        tok = self.tokenizer
+        bos = torch.full((memory.shape[0], 1), tok.bos_id, dtype=torch.long, device=memory.device)
+        logits = self.decoder(bos, memory)[:, 0]
+        lo, hi = tok.id_range(0)
+        return torch.softmax(logits[:, lo:hi], dim=-1)
 
     # --- losses ------------------------------------------------------------------------------------------
     def depth_loss(self, depth_logits: Tensor, depth: Tensor) -> Tensor:
@@ -637,6 +668,15 @@ class ParkformerPolicy(PreTrainedPolicy):
             actions = self.model.generate(memory, self.config.n_action_steps, kwargs.get("generator"))
             self._action_queue.extend(actions.transpose(0, 1))
         return self._action_queue.popleft()
+
+    @torch.no_grad()
+    def pedal_go_probability(self, batch: dict[str, Tensor]) -> Tensor:
+        """(B,) probability the network gives to a throttle (> 0) as its next pedal token: 1 - P(brake or coast)."""
+        self.eval()
+        self._check_batch(batch)
+        memory, _ = self.model.encode(batch)
+        probs = self.model.first_pedal_distribution(memory)
+        return (probs * (self.model.tokenizer.axis_values(0) > 0)).sum(dim=-1)
 
     @torch.no_grad()
     def explain(self, batch: dict[str, Tensor]) -> dict[str, Tensor | None]:

@@ -41,6 +41,44 @@ def test_select_action_chunk_and_explain_shapes():
     assert ex["bev_extent"].tolist() == [-10.0, 10.0, -10.0, 10.0]
 
 
+def test_pedal_go_probability_matches_the_greedy_first_pedal():
+    policy = _policy().eval()  # batch norm in eval mode, as at inference
+    obs = observation(synthetic_batch(6))
+    memory, _ = policy.model.encode(obs)
+    probs = policy.model.first_pedal_distribution(memory)
+    values = policy.model.tokenizer.axis_values(0)
+    assert probs.shape == (6, len(values))
+    torch.testing.assert_close(probs.sum(-1), torch.ones(6))
+    # Greedy decoding's first pedal is the arg-max of this distribution.
+    first = policy.predict_action_chunk(obs)[:, 0, 0]
+    torch.testing.assert_close(values[probs.argmax(-1)], first)
+    go = policy.pedal_go_probability(obs)
+    torch.testing.assert_close(go, probs[:, values > 0].sum(-1))
+    assert ((go >= 0) & (go <= 1)).all()
+    assert len(policy._action_queue) == 0  # a probe, not a control step
+
+
+def test_pedal_mass_decoding_picks_the_pedal_group_by_its_summed_probability():
+    policy = _policy().eval()
+    obs = observation(synthetic_batch(16, seed=3))
+    memory, _ = policy.model.encode(obs)
+    values = policy.model.tokenizer.axis_values(0)
+    probs = policy.model.first_pedal_distribution(memory)
+    go_mass = probs[:, values > 0].sum(-1)
+    policy.config.decoding = "pedal_mass"
+    first = policy.predict_action_chunk(obs)[:, 0, 0]
+    # The chosen group follows the summed mass; inside it, the most probable bin.
+    assert torch.equal(first > 0, go_mass > 0.5)
+    best_go = values[probs.masked_fill(~(values > 0), -1).argmax(-1)]
+    best_stop = values[probs.masked_fill(values > 0, -1).argmax(-1)]
+    torch.testing.assert_close(first, torch.where(go_mass > 0.5, best_go, best_stop))
+    # Wherever greedy's arg-max already lies in the group with the larger mass, the two decodings agree.
+    policy.config.decoding = "greedy"
+    greedy = policy.predict_action_chunk(obs)[:, 0, 0]
+    same = (greedy > 0) == (go_mass > 0.5)
+    torch.testing.assert_close(first[same], greedy[same])
+
+
 def test_action_queue_and_reset():
     policy = _policy(n_action_steps=2)
     obs = observation(synthetic_batch(2))
