@@ -10,6 +10,10 @@ The recorder (``parking-dataset record --dagger CHECKPOINT``) drives each episod
 - the frame's recorded ``action`` is the expert's label at that observation (:meth:`DaggerDriver.act`);
 - the env executes the policy's action, or with probability ``expert_share`` per step the expert's own (the
   mixture policy of DAgger's first iterations), via :meth:`DaggerDriver.executed_action`;
+- with ``stall_takeover_s`` the expert also takes over for ``takeover_steps`` steps whenever the car has stood
+  still that long and the expert's label pulls away: the policy's stalls (standing with the brake on where the
+  expert would go, ``bench/stall_probe.py``) then last that long in the data, each standing frame labelled with
+  the pull-away, instead of being broken within a step or two by the random share;
 - the expert follows its plan with its lateral and heading feedback; once the car is further off than the
   tracker's deviation limits the label is a full brake, and at a standstill the expert re-plans from where the car
   is (up to :data:`DAGGER_MAX_REPLANS` times an episode), so the labels show how to recover.
@@ -20,6 +24,7 @@ inference mode, so the same seed and checkpoint give the same episode.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -32,6 +37,10 @@ from gym_parking.expert.expert import ExpertConfig, ParkingExpert
 DAGGER_MAX_REPLANS = 12
 """Re-plans the labelling expert may make per episode (the expert's own episodes allow 4): a drifting policy needs
 a fresh plan after every large deviation."""
+STANDING_SPEED = 0.05
+"""|speed| (m/s) below which the car counts as standing still for ``stall_takeover_s`` (as the stall probe)."""
+STEP_S = 0.1
+"""Seconds per env step (the policy's 10 Hz)."""
 MIXING_SEED = 0xDA66E
 """Second word of the mixing generator's seed (the first is the episode seed)."""
 
@@ -44,15 +53,30 @@ class DaggerDriver:
         expert_share: probability, per step, that the env executes the expert's label instead of the policy's
             action (0: the policy drives alone).
         device: torch device of the policy (``cpu``; recorder workers are CPU processes).
+        stall_takeover_s: when the car has stood still (|speed| < :data:`STANDING_SPEED`) for at least this many
+            seconds and the expert's label is a throttle, the expert's labels are executed for the next
+            ``takeover_steps`` steps (None: off).
+        takeover_steps: length of such a takeover, steps (10 = 1 s).
     """
 
-    def __init__(self, policy_path: str | Path, expert_share: float = 0.0, device: str = "cpu") -> None:
+    def __init__(
+        self,
+        policy_path: str | Path,
+        expert_share: float = 0.0,
+        device: str = "cpu",
+        stall_takeover_s: float | None = None,
+        takeover_steps: int = 10,
+    ) -> None:
         import torch
 
         from lerobot_parkformer.benchmark.runner import load_policy
 
         if not 0.0 <= expert_share <= 1.0:
             raise ValueError(f"expert_share must be in [0, 1], got {expert_share}")
+        if stall_takeover_s is not None and not (math.isfinite(stall_takeover_s) and stall_takeover_s > 0):
+            raise ValueError(f"stall_takeover_s must be a positive number of seconds, got {stall_takeover_s}")
+        if takeover_steps < 1:
+            raise ValueError(f"takeover_steps must be >= 1, got {takeover_steps}")
         path = Path(policy_path)
         if not (path / "config.json").is_file():
             raise FileNotFoundError(
@@ -65,6 +89,12 @@ class DaggerDriver:
         )
         self.loaded = load_policy(path, "perpendicular", device=device)
         self.expert_share = float(expert_share)
+        self.stall_takeover_s = stall_takeover_s
+        self.takeover_steps = int(takeover_steps)
+        self._standing_s = 0.0
+        self._takeover_left = 0
+        self.takeovers = 0
+        """Stall takeovers in the current episode."""
         self.rng = np.random.default_rng([0, MIXING_SEED])
         self.task = ""
         self._executed: np.ndarray | None = None
@@ -99,6 +129,9 @@ class DaggerDriver:
         self.task = (env.unwrapped if hasattr(env, "unwrapped") else env).task_description
         self._executed = None
         self.policy_steps = 0
+        self._standing_s = 0.0
+        self._takeover_left = 0
+        self.takeovers = 0
 
     def act(self, obs: dict[str, Any]) -> np.ndarray:
         """The expert's label for ``obs`` (what the frame records); also decides what the env executes."""
@@ -106,7 +139,23 @@ class DaggerDriver:
         # The policy runs every step, executed or not, so its own state (pedestrian history, action queue) is
         # the one it would have driving alone.
         proposed = self.policy_action(obs)
-        if self.rng.random() < self.expert_share:
+        draw = (
+            self.rng.random()
+        )  # drawn every step, so the random share is the same with or without takeovers
+        standing = abs(float(obs["agent_pos"][0])) < STANDING_SPEED
+        self._standing_s = self._standing_s + STEP_S if standing else 0.0
+        if (
+            self._takeover_left == 0
+            and self.stall_takeover_s is not None
+            and self._standing_s >= self.stall_takeover_s - 1e-9
+            and label[0] > 0
+        ):
+            self._takeover_left = self.takeover_steps
+            self.takeovers += 1
+        if self._takeover_left > 0:
+            self._takeover_left -= 1
+            self._executed = label
+        elif draw < self.expert_share:
             self._executed = label
         else:
             self._executed = proposed

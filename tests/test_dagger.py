@@ -86,6 +86,34 @@ def test_mixing_draw_depends_on_the_seed_only() -> None:
     assert 0 < first < STEPS
 
 
+def test_stall_takeover_hands_a_standing_car_to_the_expert_when_it_would_pull_away() -> None:
+    driver = make_driver("dagger", str(embedded_checkpoint()), 0.0, stall_takeover_s=0.3, takeover_steps=2)
+    go, brake = np.array([0.3, 0.0, 1.0], np.float32), np.array([-1.0, 0.0, 0.0], np.float32)
+    label = {"now": go}
+    driver.expert.act = lambda obs: label["now"]
+    driver.policy_action = lambda obs: brake
+    standing, moving = (
+        {"agent_pos": np.zeros(4, np.float32)},
+        {"agent_pos": np.array([0.5, 0, 0, 0], np.float32)},
+    )
+    executed = []
+    for obs in [standing] * 6 + [moving, standing, standing]:
+        assert np.array_equal(driver.act(obs), label["now"])  # the recorded label is always the expert's
+        executed.append(driver.executed_action()[0])
+    # Standing 0.1, 0.2 s: the policy brakes; 0.3 s: a 2-step takeover; 0.5 s: another; moving resets the clock.
+    assert executed == [-1.0, -1.0, 0.3, 0.3, 0.3, 0.3, -1.0, -1.0, -1.0]
+    assert driver.takeovers == 2
+    # No takeover where the expert itself holds the brake (yielding): the policy's hold is right there.
+    label["now"] = brake
+    for _ in range(5):
+        driver.act(standing)
+    assert driver.takeovers == 2
+    with pytest.raises(ValueError, match="stall_takeover_s"):
+        make_driver("dagger", str(embedded_checkpoint()), 0.0, stall_takeover_s=0.0)
+    with pytest.raises(ValueError, match="dagger_stall_takeover_s"):
+        RecordSettings(dagger_stall_takeover_s=1.0)
+
+
 def test_dagger_settings_need_a_checkpoint(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="dagger_policy"):
         RecordSettings(driver="dagger")

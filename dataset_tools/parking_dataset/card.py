@@ -92,7 +92,14 @@ def _provenance_text(info: dict[str, Any]) -> str:
         return (
             f"Scenarios: {per_scenario}. DAgger episodes: the policy checkpoint `{settings['dagger_policy']}` drove "
             f"(the expert's own action was executed instead on a random {settings['dagger_expert_share']:.0%} of "
-            "the steps) and every frame's `action` is the scripted expert's label for that observation. Every "
+            "the steps"
+            + (
+                f", and for {settings.get('dagger_takeover_steps', 10)} steps whenever the car had stood "
+                f"{settings['dagger_stall_takeover_s']} s while the expert would pull away"
+                if settings.get("dagger_stall_takeover_s")
+                else ""
+            )
+            + ") and every frame's `action` is the scripted expert's label for that observation. Every "
             "episode is kept, whatever its ending (the labels of a failed run are as valid)."
         )
     return (

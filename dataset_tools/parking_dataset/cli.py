@@ -170,6 +170,17 @@ def build_parser() -> argparse.ArgumentParser:
         default=0.0,
         help="with --dagger: probability per step that the expert's label is executed instead (default 0)",
     )
+    rec.add_argument(
+        "--dagger-stall-takeover",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="with --dagger: once the car has stood this long while the expert would pull away, the expert drives "
+        "for --dagger-takeover-steps (records the policy's stalls with the pull-away labels; default off)",
+    )
+    rec.add_argument(
+        "--dagger-takeover-steps", type=int, default=10, help="length of a stall takeover, steps"
+    )
     rec.add_argument("--driver", default="expert", help=argparse.SUPPRESS)  # 'module:callable', for tests
     rec.add_argument(
         "--overwrite", action="store_true", help="replace an existing dataset and discard interrupted shards"
@@ -247,6 +258,8 @@ def _cmd_record(args: argparse.Namespace) -> int:
         driver="dagger" if args.dagger else args.driver,
         dagger_policy=str(Path(args.dagger).resolve()) if args.dagger else None,
         dagger_expert_share=args.dagger_expert_share,
+        dagger_stall_takeover_s=args.dagger_stall_takeover,
+        dagger_takeover_steps=args.dagger_takeover_steps,
         lane_end_prob=args.lane_end_prob,
     )
     if args.push_to_hub:
@@ -257,7 +270,11 @@ def _cmd_record(args: argparse.Namespace) -> int:
             return EXIT_PUBLISH
     try:
         make_driver(
-            settings.driver, settings.dagger_policy, settings.dagger_expert_share
+            settings.driver,
+            settings.dagger_policy,
+            settings.dagger_expert_share,
+            settings.dagger_stall_takeover_s,
+            settings.dagger_takeover_steps,
         )  # fail before starting workers when the expert is missing
     except (ExpertUnavailableError, FileNotFoundError, ValueError) as err:
         print(f"error: {err}", file=sys.stderr)

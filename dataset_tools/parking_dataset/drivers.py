@@ -20,7 +20,13 @@ class ExpertUnavailableError(RuntimeError):
     """The expert (``gym_parking.expert.expert.ParkingExpert``) cannot be imported."""
 
 
-def make_driver(name: str, policy_path: str | None = None, expert_share: float = 0.0) -> Driver:
+def make_driver(
+    name: str,
+    policy_path: str | None = None,
+    expert_share: float = 0.0,
+    stall_takeover_s: float | None = None,
+    takeover_steps: int = 10,
+) -> Driver:
     """Build the driver called ``name``: ``expert``, ``dagger`` (``policy_path`` drives, the expert labels; see
     ``lerobot_parkformer.dagger``) or ``package.module:callable`` (a class or factory)."""
     if name == DAGGER:
@@ -28,7 +34,9 @@ def make_driver(name: str, policy_path: str | None = None, expert_share: float =
             raise ValueError("The dagger driver needs the policy checkpoint that drives (--dagger PATH)")
         from lerobot_parkformer.dagger import DaggerDriver
 
-        return DaggerDriver(policy_path, expert_share)
+        return DaggerDriver(
+            policy_path, expert_share, stall_takeover_s=stall_takeover_s, takeover_steps=takeover_steps
+        )
     if name == EXPERT:
         try:
             from gym_parking.expert.expert import ParkingExpert

@@ -153,7 +153,13 @@ def pedestrian_future(
     return out.transpose(0, 2, 1, 3).astype(np.float32)  # (T, K, F, 3)
 
 
-DRIVER_STATS = {"plan_time": "plan_time_s", "act_time": "act_time_s", "replans": "replans", "holds": "holds"}
+DRIVER_STATS = {
+    "plan_time": "plan_time_s",
+    "act_time": "act_time_s",
+    "replans": "replans",
+    "holds": "holds",
+    "takeovers": "stall_takeovers",
+}
 """Attributes of the expert read after an episode, and their names in the episode record."""
 
 

@@ -98,6 +98,11 @@ class RecordSettings:
     """With ``driver="dagger"``: the policy checkpoint (``pretrained_model`` folder) that drives."""
     dagger_expert_share: float = 0.0
     """With ``driver="dagger"``: probability per step that the env executes the expert's label instead."""
+    dagger_stall_takeover_s: float | None = None
+    """With ``driver="dagger"``: the expert takes over for ``dagger_takeover_steps`` once the car has stood this
+    long while the expert would pull away (``lerobot_parkformer.dagger``); None: off."""
+    dagger_takeover_steps: int = 10
+    """Length of a stall takeover, steps."""
     lane_end_prob: float = 0.0
     """Street only: probability that a planter closes the parking lane right beside the target slot, ahead of it or
     behind it (a fair coin; ``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end
@@ -128,6 +133,16 @@ class RecordSettings:
             raise ValueError(f"lane_end_prob must be in [0, 1], got {self.lane_end_prob}")
         if not (0.0 <= self.dagger_expert_share <= 1.0):
             raise ValueError(f"dagger_expert_share must be in [0, 1], got {self.dagger_expert_share}")
+        if self.dagger_stall_takeover_s is not None and (
+            self.driver != "dagger"
+            or not (math.isfinite(self.dagger_stall_takeover_s) and self.dagger_stall_takeover_s > 0)
+        ):
+            raise ValueError(
+                "dagger_stall_takeover_s needs the dagger driver and a positive number of seconds, got "
+                f"{self.dagger_stall_takeover_s}"
+            )
+        if self.dagger_takeover_steps < 1:
+            raise ValueError(f"dagger_takeover_steps must be >= 1, got {self.dagger_takeover_steps}")
         if self.max_steps is not None and self.max_steps < 2:
             raise ValueError(
                 f"max_steps must be >= 2 (LeRobot needs 2 frames for stats), got {self.max_steps}"

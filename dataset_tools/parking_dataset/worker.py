@@ -142,7 +142,13 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
         # DROPS frames when its queue is full: the queue must hold a full episode.
         encoder_queue_maxsize=ENCODER_QUEUE_FRAMES,
     )
-    driver: Driver = make_driver(settings.driver, settings.dagger_policy, settings.dagger_expert_share)
+    driver: Driver = make_driver(
+        settings.driver,
+        settings.dagger_policy,
+        settings.dagger_expert_share,
+        settings.dagger_stall_takeover_s,
+        settings.dagger_takeover_steps,
+    )
     envs: dict[str, ParkingEnv] = {}
     kept: list[dict[str, Any]] = []
     rejected: list[dict[str, Any]] = []
