@@ -43,19 +43,23 @@ def labelled_runs(
     every: int = 1,
     offset: int = 0,
     go_prob: bool = False,
-    standing_speed: float = 0.05,
+    standing_speed: float | None = None,
 ) -> Iterator[LabelledRun]:
     """Drive every ``every``-th protocol run of ``scenario`` from ``offset`` with ``checkpoint``, expert labelling.
 
     ``go_prob``: also read the policy's probability of pulling away on every step where |speed| < ``standing_speed``
-    (one extra forward pass on those steps; the executed actions are unchanged)."""
+    (one extra forward pass on those steps; the executed actions are unchanged); default: the vehicle's
+    ``standstill_speed``."""
     import gymnasium as gym
 
     import gym_parking  # noqa: F401
+    from gym_parking.vehicle import VehicleParams
     from lerobot_parkformer.benchmark.protocol import make_runs
     from lerobot_parkformer.benchmark.runner import env_config_for
     from lerobot_parkformer.dagger import DaggerDriver
 
+    if standing_speed is None:
+        standing_speed = VehicleParams().standstill_speed
     runs = make_runs(scenario, quick=quick)[offset::every]
     driver = DaggerDriver(checkpoint, expert_share=0.0)
     cfg = env_config_for(checkpoint, scenario)

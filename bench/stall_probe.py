@@ -22,8 +22,10 @@ from typing import Any
 
 import numpy as np
 
-STANDING_SPEED = 0.05
-"""|speed| (m/s) below which a step counts as standing still."""
+from gym_parking.vehicle import VehicleParams
+
+STANDING_SPEED = VehicleParams().standstill_speed
+"""|speed| (m/s) below which a step counts as standing still (the vehicle's own standstill speed)."""
 
 
 GO_PROB_LEVEL = 0.25

@@ -37,10 +37,6 @@ from gym_parking.expert.expert import ExpertConfig, ParkingExpert
 DAGGER_MAX_REPLANS = 12
 """Re-plans the labelling expert may make per episode (the expert's own episodes allow 4): a drifting policy needs
 a fresh plan after every large deviation."""
-STANDING_SPEED = 0.05
-"""|speed| (m/s) below which the car counts as standing still for ``stall_takeover_s`` (as the stall probe)."""
-STEP_S = 0.1
-"""Seconds per env step (the policy's 10 Hz)."""
 MIXING_SEED = 0xDA66E
 """Second word of the mixing generator's seed (the first is the episode seed)."""
 
@@ -53,7 +49,8 @@ class DaggerDriver:
         expert_share: probability, per step, that the env executes the expert's label instead of the policy's
             action (0: the policy drives alone).
         device: torch device of the policy (``cpu``; recorder workers are CPU processes).
-        stall_takeover_s: when the car has stood still (|speed| < :data:`STANDING_SPEED`) for at least this many
+        stall_takeover_s: when the car has stood still (|speed| below the vehicle's ``standstill_speed``, the
+            env's control period per step; both read from the env at :meth:`reset`) for at least this many
             seconds and the expert's label is a throttle, the expert's labels are executed for the next
             ``takeover_steps`` steps (None: off).
         takeover_steps: length of such a takeover, steps (10 = 1 s).
@@ -95,6 +92,8 @@ class DaggerDriver:
         self._takeover_left = 0
         self.takeovers = 0
         """Stall takeovers in the current episode."""
+        self._standstill_speed = 0.0  # set from the env at reset()
+        self._step_s = 0.0
         self.rng = np.random.default_rng([0, MIXING_SEED])
         self.task = ""
         self._executed: np.ndarray | None = None
@@ -126,7 +125,10 @@ class DaggerDriver:
         """Plan the expert for the env's new episode and clear the policy's state."""
         self.expert.reset(env)
         self.loaded.policy.reset()
-        self.task = (env.unwrapped if hasattr(env, "unwrapped") else env).task_description
+        u = env.unwrapped if hasattr(env, "unwrapped") else env
+        self.task = u.task_description
+        self._standstill_speed = u.params.standstill_speed
+        self._step_s = u.control_dt
         self._executed = None
         self.policy_steps = 0
         self._standing_s = 0.0
@@ -142,8 +144,8 @@ class DaggerDriver:
         draw = (
             self.rng.random()
         )  # drawn every step, so the random share is the same with or without takeovers
-        standing = abs(float(obs["agent_pos"][0])) < STANDING_SPEED
-        self._standing_s = self._standing_s + STEP_S if standing else 0.0
+        standing = abs(float(obs["agent_pos"][0])) < self._standstill_speed
+        self._standing_s = self._standing_s + self._step_s if standing else 0.0
         if (
             self._takeover_left == 0
             and self.stall_takeover_s is not None

@@ -676,7 +676,8 @@ class ParkformerPolicy(PreTrainedPolicy):
         self._check_batch(batch)
         memory, _ = self.model.encode(batch)
         probs = self.model.first_pedal_distribution(memory)
-        return (probs * (self.model.tokenizer.axis_values(0) > 0)).sum(dim=-1)
+        lo, hi = self.model.tokenizer.id_range(0)
+        return (probs * self.model.go_ids[lo:hi]).sum(dim=-1)
 
     @torch.no_grad()
     def explain(self, batch: dict[str, Tensor]) -> dict[str, Tensor | None]:

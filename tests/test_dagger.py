@@ -88,6 +88,9 @@ def test_mixing_draw_depends_on_the_seed_only() -> None:
 
 def test_stall_takeover_hands_a_standing_car_to_the_expert_when_it_would_pull_away() -> None:
     driver = make_driver("dagger", str(embedded_checkpoint()), 0.0, stall_takeover_s=0.3, takeover_steps=2)
+    env = make_env("perpendicular", _settings(0.0))
+    env.reset(seed=1)
+    driver.reset(env)  # standstill speed and control period come from the env
     go, brake = np.array([0.3, 0.0, 1.0], np.float32), np.array([-1.0, 0.0, 0.0], np.float32)
     label = {"now": go}
     driver.expert.act = lambda obs: label["now"]
