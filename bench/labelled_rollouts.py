@@ -7,7 +7,7 @@ things from each run.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,6 +34,9 @@ class LabelledRun:
     go_prob: np.ndarray | None = None
     """(T,) the policy's probability of a throttle as its next pedal, on standing steps (NaN elsewhere); only with
     ``go_prob=True``."""
+    go_prob_variants: np.ndarray | None = None
+    """(T, V) the same probability with the observation changed by each of ``variants`` (NaN where not standing);
+    only with ``variants``."""
 
 
 def labelled_runs(
@@ -44,12 +47,15 @@ def labelled_runs(
     offset: int = 0,
     go_prob: bool = False,
     standing_speed: float | None = None,
+    variants: dict[str, Callable[[dict[str, Any]], dict[str, Any]]] | None = None,
 ) -> Iterator[LabelledRun]:
     """Drive every ``every``-th protocol run of ``scenario`` from ``offset`` with ``checkpoint``, expert labelling.
 
     ``go_prob``: also read the policy's probability of pulling away on every step where |speed| < ``standing_speed``
     (one extra forward pass on those steps; the executed actions are unchanged); default: the vehicle's
-    ``standstill_speed``."""
+    ``standstill_speed``. ``variants``: name -> a function returning a changed copy of an env observation; on the
+    same standing steps the pull-away probability is also read for each changed observation (counterfactual
+    inputs: what keeps the brake on)."""
     import gymnasium as gym
 
     import gym_parking  # noqa: F401
@@ -69,7 +75,7 @@ def labelled_runs(
         driver.seed_episode(run.seed)
         obs, info = env.reset(seed=run.seed, options=run.reset_options())
         driver.reset(env)
-        speed, label, action, guard, probs = [], [], [], [], []
+        speed, label, action, guard, probs, vprobs = [], [], [], [], [], []
         done = False
         while not done:
             holds = driver.expert.holds
@@ -77,6 +83,14 @@ def labelled_runs(
             if go_prob:
                 standing = abs(speed[-1]) < standing_speed
                 probs.append(driver.policy_go_probability(obs) if standing else float("nan"))
+            if variants:
+                standing = abs(speed[-1]) < standing_speed
+                vprobs.append(
+                    [
+                        driver.policy_go_probability(f(obs)) if standing else float("nan")
+                        for f in variants.values()
+                    ]
+                )
             label.append(driver.act(obs))  # the expert's label; the policy's action is executed
             guard.append(driver.expert.holds > holds)
             action.append(driver.executed_action())
@@ -91,4 +105,7 @@ def labelled_runs(
             action=np.array(action),
             guard=np.array(guard, dtype=bool),
             go_prob=np.array(probs) if go_prob else None,
+            go_prob_variants=np.array(vprobs, dtype=np.float64).reshape(len(action), -1)
+            if variants
+            else None,
         )

@@ -77,11 +77,58 @@ def stall_summary(
     return out
 
 
+def counterfactual_variants() -> dict[str, Any]:
+    """Changed copies of an env observation for the ``--counterfactuals`` reading (name -> obs -> obs)."""
+    from gym_parking.rig import BEV_CLASSES
+
+    ped_channel = BEV_CLASSES.index("pedestrian")
+    car_channel = BEV_CLASSES.index("vehicle")
+
+    def no_pedestrians(obs: dict[str, Any]) -> dict[str, Any]:
+        out = dict(obs, pedestrians=np.zeros_like(obs["pedestrians"]))
+        if "bev" in obs:
+            out["bev"] = obs["bev"].copy()
+            out["bev"][ped_channel] = 0
+        return out
+
+    def no_parked_cars(obs: dict[str, Any]) -> dict[str, Any]:
+        out = dict(obs, bev=obs["bev"].copy())
+        out["bev"][car_channel] = 0
+        return out
+
+    def other_gear(obs: dict[str, Any]) -> dict[str, Any]:
+        state = obs["agent_pos"].copy()
+        state[3] = 1.0 - state[3]
+        return dict(obs, agent_pos=state)
+
+    return {"no pedestrians": no_pedestrians, "no parked cars": no_parked_cars, "other gear": other_gear}
+
+
+def variant_summary(
+    speed: np.ndarray, expert: np.ndarray, policy: np.ndarray, variant_probs: np.ndarray, names: list[str]
+) -> dict[str, float]:
+    """Over the standing steps where the expert pulls away and the policy holds: per variant the sum of the
+    pull-away probability and the count of steps where it reaches 0.5 (greedy decoding would then likely go)."""
+    standing = np.abs(np.asarray(speed)) < STANDING_SPEED
+    sel = standing & (np.asarray(expert)[:, 0] > 0) & (np.asarray(policy)[:, 0] <= 0)
+    vp = np.asarray(variant_probs, dtype=np.float64)
+    if vp.shape != (len(standing), len(names)):
+        raise ValueError(f"variant_probs (T, {len(names)}) expected, got {vp.shape}")
+    out: dict[str, float] = {"steps": int(sel.sum())}
+    for j, name in enumerate(names):
+        out[f"{name}: go_prob_sum"] = float(vp[sel, j].sum())
+        out[f"{name}: go_prob_ge_0.5"] = int((vp[sel, j] >= 0.5).sum())
+    return out
+
+
 def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
     from labelled_rollouts import labelled_runs
 
     outcomes: dict[str, int] = {}
     stalls = []
+    variants = counterfactual_variants() if args.counterfactuals else None
+    names = list(variants) if variants else []
+    variant_totals: dict[str, float] = {}
     n_runs = 0
     t0 = time.perf_counter()
     runs = labelled_runs(
@@ -92,6 +139,7 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
         args.offset,
         go_prob=True,
         standing_speed=STANDING_SPEED,
+        variants=variants,
     )
     for lr in runs:
         n_runs += 1
@@ -100,6 +148,12 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
             w = args.window
             summary = stall_summary(lr.speed[-w:], lr.label[-w:], lr.action[-w:], lr.go_prob[-w:])
             stalls.append({"seed": lr.run.seed, "target_slot": lr.run.target_slot, **summary})
+            if variants:
+                vs = variant_summary(
+                    lr.speed[-w:], lr.label[-w:], lr.action[-w:], lr.go_prob_variants[-w:], names
+                )
+                for k, v in vs.items():
+                    variant_totals[k] = variant_totals.get(k, 0) + v
     keys = stall_summary(np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1))
     total = {k: sum(s[k] for s in stalls) for k in keys}
     n_standing = sum(1 for s in stalls if s["standing"] >= 0.8 * s["steps"])
@@ -115,6 +169,8 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
         "wall_s": round(time.perf_counter() - t0, 1),
         "stalls": stalls,
     }
+    if variants:
+        out["counterfactuals_over_expert_go_policy_hold_steps"] = variant_totals
     st = max(total["standing"], 1)
     print(
         f"{args.scenario}: {n_runs} runs {outcomes}; {len(stalls)} timeouts, {n_standing} of them standing for "
@@ -127,6 +183,15 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
         f"throttle is {total['go_prob_sum_expert_go_policy_hold'] / max(total['expert_go_policy_hold'], 1):.3f} "
         f"({total['go_prob_ge_level_expert_go_policy_hold']} steps at >= {GO_PROB_LEVEL})."
     )
+    if variants:
+        n = max(variant_totals.get("steps", 0), 1)
+        base = total["go_prob_sum_expert_go_policy_hold"] / max(total["expert_go_policy_hold"], 1)
+        print(f"counterfactuals on {variant_totals.get('steps', 0)} such steps (inputs: mean {base:.3f}):")
+        for name in names:
+            print(
+                f"  {name}: mean pull-away probability {variant_totals[f'{name}: go_prob_sum'] / n:.3f}, "
+                f">= 0.5 on {100 * variant_totals[f'{name}: go_prob_ge_0.5'] / n:.1f} % of the steps"
+            )
     return out
 
 
@@ -140,6 +205,12 @@ def main(argv: list[str] | None = None) -> None:
         "--offset", type=int, default=0, help="first protocol run (with --every: a share of the runs)"
     )
     p.add_argument("--window", type=int, default=100, help="last steps of a timeout inspected (100 = 10 s)")
+    p.add_argument(
+        "--counterfactuals",
+        action="store_true",
+        help="also read the pull-away probability with the pedestrians removed, the parked cars removed and the "
+        "gear flipped (standing steps only)",
+    )
     p.add_argument("--output", type=Path, help="write the result as JSON here")
     args = p.parse_args(argv)
     result = stall_probe(args)

@@ -421,6 +421,43 @@ def test_rolling_start_cuts_standstill_braking(scenario: str) -> None:
     assert rolling < waiting, (rolling, waiting)
 
 
+@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
+def test_shift_and_go_never_brakes_at_a_standstill_before_the_final_stop(scenario: str) -> None:
+    """With ``shift_and_go`` (the default) and no pedestrians, every standing brake frame is part of the final
+    standstill in the slot; without it, each gear change adds standing brake frames (the stall-prone labels)."""
+    from dataclasses import replace
+
+    from gym_parking.expert.expert import ExpertConfig
+
+    for seed in (3, 5):
+        counts = {}
+        for flag in (True, False):
+            base = ExpertConfig()
+            config = replace(base, tracker=replace(base.tracker, shift_and_go=flag))
+            env = _env(scenario, max_pedestrians=0)
+            obs, _ = env.reset(seed=seed)
+            expert = ParkingExpert(config, snap=True)
+            expert.reset(env)
+            held, reverse_changes, last_reverse = [], 0, None
+            while True:
+                a = expert.act(obs)
+                held.append(abs(float(obs["agent_pos"][0])) < 0.05 and a[0] <= 0.0)
+                reverse_changes += int(last_reverse is not None and a[2] != last_reverse)
+                last_reverse = a[2]
+                obs, _, terminated, truncated, info = env.step(a)
+                if terminated or truncated:
+                    break
+            assert info["is_success"], (scenario, seed, flag)
+            final = len(held)
+            while final > 0 and held[final - 1]:
+                final -= 1
+            counts[flag] = sum(held[:final])
+            if flag:
+                assert reverse_changes >= 1, "the plan should change gear at least once"
+        assert counts[True] == 0, counts
+        assert counts[False] > 0, counts
+
+
 def test_a_failed_replan_brakes_instead_of_crashing(monkeypatch) -> None:
     """Off its path at a standstill the expert re-plans; when no path is found it must hold, not raise (a DAgger
     policy can drive the car where the planner cannot leave)."""

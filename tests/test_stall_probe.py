@@ -53,3 +53,41 @@ def test_stall_summary_reads_the_policy_go_probability_where_it_holds_against_th
         stall_probe.stall_summary(speed, expert, policy, np.array([np.nan, 0.9, 0.05, np.nan]))
     with pytest.raises(ValueError, match="go_prob"):
         stall_probe.stall_summary(speed, expert, policy, np.zeros(3))
+
+
+def test_variant_summary_reads_only_the_stall_steps() -> None:
+    speed = np.array([0.0, 0.0, 0.0, 0.8])
+    expert = np.array([[0.3, 0.0, 1.0], [0.3, 0.0, 1.0], [-1.0, 0.0, 1.0], [0.2, 0.0, 0.0]])
+    policy = np.array([[-1.0, 0.0, 1.0], [-1.0, 0.0, 1.0], [-1.0, 0.0, 1.0], [0.2, 0.0, 0.0]])
+    probs = np.array([[0.6, 0.1], [0.2, 0.7], [0.9, 0.9], [np.nan, np.nan]])
+    s = stall_probe.variant_summary(speed, expert, policy, probs, ["a", "b"])
+    # Steps 0 and 1 only (step 2: the expert holds too; step 3: moving).
+    assert s["steps"] == 2
+    assert s["a: go_prob_sum"] == pytest.approx(0.8) and s["a: go_prob_ge_0.5"] == 1
+    assert s["b: go_prob_sum"] == pytest.approx(0.8) and s["b: go_prob_ge_0.5"] == 1
+    with pytest.raises(ValueError, match="variant_probs"):
+        stall_probe.variant_summary(speed, expert, policy, probs[:, :1], ["a", "b"])
+
+
+def test_counterfactual_variants_change_only_their_input() -> None:
+    from gym_parking.rig import BEV_CLASSES
+
+    rng = np.random.default_rng(0)
+    obs = {
+        "agent_pos": np.array([0.0, 0.0, 0.1, 1.0], dtype=np.float32),
+        "goal": np.ones(3, dtype=np.float32),
+        "pedestrians": rng.normal(size=(4, 10, 7)).astype(np.float32),
+        "bev": np.ones((len(BEV_CLASSES), 8, 8), dtype=np.uint8),
+    }
+    v = stall_probe.counterfactual_variants()
+    no_peds = v["no pedestrians"](obs)
+    assert not no_peds["pedestrians"].any()
+    assert not no_peds["bev"][BEV_CLASSES.index("pedestrian")].any()
+    assert no_peds["bev"][BEV_CLASSES.index("vehicle")].all()
+    no_cars = v["no parked cars"](obs)
+    assert not no_cars["bev"][BEV_CLASSES.index("vehicle")].any()
+    assert no_cars["bev"][BEV_CLASSES.index("pedestrian")].all()
+    flipped = v["other gear"](obs)
+    assert flipped["agent_pos"][3] == 0.0 and flipped["agent_pos"][2] == np.float32(0.1)
+    # The original observation is untouched.
+    assert obs["pedestrians"].any() and obs["bev"].all() and obs["agent_pos"][3] == 1.0

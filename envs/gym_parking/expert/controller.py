@@ -65,6 +65,13 @@ class TrackerConfig:
     rolling_start_min_length: float = 0.0
     """... only on gear segments at least this long, m (0: every segment; a larger value makes shorter segments
     turn the wheel at a standstill first)."""
+    shift_and_go: bool = True
+    """At a gear change, request the next segment's gear and pull away on the same control step the car comes to
+    rest (the car engages a requested gear at a standstill before it applies the pedal), instead of braking at a
+    standstill for one step in the old gear and one more while the new gear engages. Those two standing brake
+    frames look like a wait to a policy that imitates the expert (it cannot see the plan), and a policy that copies
+    the first of them (brake, old gear) never reaches the second: it stands still until the timeout
+    (``bench/stall_probe.py``). False: the behaviour the datasets of sessions 1-10 were recorded with."""
     deviation_limit: float = 0.35
     """Lateral error that aborts the segment for a re-plan, m."""
     heading_deviation_limit: float = math.radians(12.0)
@@ -250,7 +257,9 @@ class PathTracker:
             aligned = abs(steer - target) < cfg.align_tolerance or (
                 hurry and self.standstill_time >= cfg.max_align_time
             )
-            if standing and (gear == 1) == want_reverse and (aligned or rolling):
+            # With shift_and_go the gear this step requests engages before the pedal acts (the car is standing).
+            in_gear = (gear == 1) == want_reverse or cfg.shift_and_go
+            if standing and in_gear and (aligned or rolling):
                 self.moving = True
                 self.aligning = not aligned
                 self.align_time = 0.0
@@ -264,6 +273,11 @@ class PathTracker:
                     self.seg += 1
                     self.idx = self.segments[self.seg][0]
                     self.moving = False
+                    if cfg.shift_and_go:
+                        # Start the next segment on this very step (its gear, its pull-away); the step is
+                        # counted once in the standstill time.
+                        self.standstill_time -= 0.1
+                        return self.step(rear, speed, steer, gear, hurry)
                     nk = float(path.curvature[self.idx])
                     return TrackerOutput(
                         -1.0, math.atan(p.wheelbase * nk) / p.max_steer, want_reverse, False, False

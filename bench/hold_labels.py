@@ -1,0 +1,131 @@
+"""Where do a dataset's standing brake labels come from? The hold-label probe.
+
+A policy that imitates the expert stalls where a standing car with the brake on looks like the expert's waits
+(``bench/stall_probe.py``). This probe counts, over a recorded LeRobot dataset, the frames where the car stands
+(|speed| below the vehicle's standstill speed) and the label holds (pedal <= 0) against those where it pulls away,
+and splits the holds by kind, read from the frames alone:
+
+- gear change: the label asks for the other gear than the one engaged;
+- final standstill: the hold streak that ends the episode (the car waiting out the success hold in the slot);
+- other: every other standing hold (pedestrian waits, and the expert's old two-step gear changes, whose first step
+  still asks for the old gear), with the distance to the nearest pedestrian.
+
+    HF_HUB_OFFLINE=1 HF_LEROBOT_HOME=/tmp/lerobot_home python bench/hold_labels.py lerobot_parkformer/parking_expert_bev
+
+Prints a summary and writes JSON with ``--output``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gym_parking.features import ACTION, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURE_NAMES, STATE_NAMES
+from gym_parking.vehicle import VehicleParams
+
+STANDING_SPEED = VehicleParams().standstill_speed
+
+
+def hold_label_stats(
+    actions: np.ndarray, state: np.ndarray, pedestrians_now: np.ndarray, episode: np.ndarray
+) -> dict[str, Any]:
+    """Counts of standing frames by label kind.
+
+    actions (N, 3) [throttle_brake, steer, reverse], state (N, 4) (``STATE_NAMES``), pedestrians_now (N, K, 7) the
+    current pedestrian features (``PED_FEATURE_NAMES``), episode (N,) episode index, frames in episode order.
+    """
+    n = len(episode)
+    if actions.shape != (n, 3) or state.shape[0] != n or pedestrians_now.shape[0] != n:
+        raise ValueError(
+            f"frames disagree: actions {actions.shape}, state {state.shape}, pedestrians {pedestrians_now.shape}"
+        )
+    speed = state[:, STATE_NAMES.index("speed")]
+    gear = state[:, STATE_NAMES.index("gear")] > 0.5
+    standing = np.abs(speed) < STANDING_SPEED
+    hold = actions[:, 0] <= 0.0
+    gear_change = (actions[:, 2] > 0.5) != gear
+    sh = standing & hold
+    same_ep_next = np.r_[episode[1:] == episode[:-1], False]
+    # Final standstill: the hold streak that reaches the episode's last frame.
+    final = np.zeros(n, dtype=bool)
+    i = n - 1
+    while i >= 0:
+        j = i
+        while j >= 0 and episode[j] == episode[i] and sh[j]:
+            final[j] = True
+            j -= 1
+        while j >= 0 and episode[j] == episode[i]:
+            j -= 1
+        i = j
+    other = sh & ~gear_change & ~final
+    ix, iy, im = (PED_FEATURE_NAMES.index(k) for k in ("x", "y", "mask"))
+    present = pedestrians_now[:, :, im] > 0.5
+    dist = np.where(present, np.hypot(pedestrians_now[:, :, ix], pedestrians_now[:, :, iy]), np.inf).min(
+        axis=1
+    )
+
+    def near(sel: np.ndarray) -> dict[str, float]:
+        d = dist[sel]
+        if len(d) == 0:
+            return {}
+        return {f"pedestrian_within_{r}m": float((d < r).mean()) for r in (4, 8)} | {
+            "no_pedestrian": float(np.isinf(d).mean())
+        }
+
+    # Standing hold streaks outside the final standstill (length in frames).
+    streak_start = sh & ~final & ~np.r_[False, (sh & ~final)[:-1] & same_ep_next[:-1]]
+    lengths = []
+    for s in np.flatnonzero(streak_start):
+        e = s
+        while e < n and sh[e] and not final[e] and episode[e] == episode[s]:
+            e += 1
+        lengths.append(e - s)
+    lengths_a = np.asarray(lengths, dtype=np.int64)
+    return {
+        "frames": int(n),
+        "episodes": int(len(np.unique(episode))),
+        "standing": int(standing.sum()),
+        "standing_go": int((standing & ~hold).sum()),
+        "standing_hold": int(sh.sum()),
+        "hold_gear_change": int((sh & gear_change).sum()),
+        "hold_final_standstill": int((sh & final).sum()),
+        "hold_other": int(other.sum()),
+        "hold_other_pedestrians": near(other),
+        "go_pedestrians": near(standing & ~hold),
+        "streaks_outside_final": int(len(lengths_a)),
+        "streak_length_counts_1_2_3to9_10plus": [
+            int((lengths_a == 1).sum()),
+            int((lengths_a == 2).sum()),
+            int(((lengths_a >= 3) & (lengths_a < 10)).sum()),
+            int((lengths_a >= 10).sum()),
+        ],
+    }
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("repo_id", help="a LeRobot dataset in the local cache (HF_LEROBOT_HOME)")
+    p.add_argument("--output", type=Path, help="write the result as JSON here")
+    args = p.parse_args(argv)
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    hf = LeRobotDataset(args.repo_id).hf_dataset.with_format("numpy")
+    stats = hold_label_stats(
+        np.stack(hf[ACTION]),
+        np.stack(hf[OBS_STATE]),
+        np.stack(hf[OBS_PEDESTRIANS])[:, :, -1],
+        np.asarray(hf["episode_index"]),
+    )
+    stats = {"repo_id": args.repo_id} | stats
+    print(json.dumps(stats, indent=2))
+    if args.output:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        args.output.write_text(json.dumps(stats, indent=2))
+
+
+if __name__ == "__main__":
+    main()
