@@ -49,18 +49,16 @@ def hold_label_stats(
     hold = actions[:, 0] <= 0.0
     gear_change = (actions[:, 2] > 0.5) != gear
     sh = standing & hold
-    same_ep_next = np.r_[episode[1:] == episode[:-1], False]
-    # Final standstill: the hold streak that reaches the episode's last frame.
+    # Standing hold streaks within an episode, as [first, last] frames; a streak that reaches its episode's last
+    # frame is the final standstill (the car waiting out the success hold in the slot).
+    same_ep_prev = np.r_[False, episode[1:] == episode[:-1]]
+    same_ep_next = np.r_[same_ep_prev[1:], False]
+    firsts = np.flatnonzero(sh & ~(np.r_[False, sh[:-1]] & same_ep_prev))
+    lasts = np.flatnonzero(sh & ~(np.r_[sh[1:], False] & same_ep_next))
+    is_final = ~same_ep_next[lasts]
     final = np.zeros(n, dtype=bool)
-    i = n - 1
-    while i >= 0:
-        j = i
-        while j >= 0 and episode[j] == episode[i] and sh[j]:
-            final[j] = True
-            j -= 1
-        while j >= 0 and episode[j] == episode[i]:
-            j -= 1
-        i = j
+    for a, b in zip(firsts[is_final], lasts[is_final], strict=True):
+        final[a : b + 1] = True
     other = sh & ~gear_change & ~final
     ix, iy, im = (PED_FEATURE_NAMES.index(k) for k in ("x", "y", "mask"))
     present = pedestrians_now[:, :, im] > 0.5
@@ -76,15 +74,7 @@ def hold_label_stats(
             "no_pedestrian": float(np.isinf(d).mean())
         }
 
-    # Standing hold streaks outside the final standstill (length in frames).
-    streak_start = sh & ~final & ~np.r_[False, (sh & ~final)[:-1] & same_ep_next[:-1]]
-    lengths = []
-    for s in np.flatnonzero(streak_start):
-        e = s
-        while e < n and sh[e] and not final[e] and episode[e] == episode[s]:
-            e += 1
-        lengths.append(e - s)
-    lengths_a = np.asarray(lengths, dtype=np.int64)
+    lengths_a = (lasts - firsts + 1)[~is_final]  # streaks outside the final standstill, frames
     return {
         "frames": int(n),
         "episodes": int(len(np.unique(episode))),

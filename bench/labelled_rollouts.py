@@ -80,11 +80,10 @@ def labelled_runs(
         while not done:
             holds = driver.expert.holds
             speed.append(float(obs["agent_pos"][0]))
+            standing = abs(speed[-1]) < standing_speed
             if go_prob:
-                standing = abs(speed[-1]) < standing_speed
                 probs.append(driver.policy_go_probability(obs) if standing else float("nan"))
             if variants:
-                standing = abs(speed[-1]) < standing_speed
                 vprobs.append(
                     [
                         driver.policy_go_probability(f(obs)) if standing else float("nan")

@@ -32,6 +32,12 @@ GO_PROB_LEVEL = 0.25
 """A pull-away probability the probe counts as "the network hesitated" (greedy decoding still brakes below 0.5)."""
 
 
+def stall_steps(speed: np.ndarray, expert: np.ndarray, policy: np.ndarray) -> np.ndarray:
+    """(T,) bool: standing steps where the expert pulls away (throttle > 0) and the policy holds (throttle <= 0)."""
+    standing = np.abs(np.asarray(speed)) < STANDING_SPEED
+    return standing & (np.asarray(expert)[:, 0] > 0) & (np.asarray(policy)[:, 0] <= 0)
+
+
 def stall_summary(
     speed: np.ndarray, expert: np.ndarray, policy: np.ndarray, go_prob: np.ndarray | None = None
 ) -> dict[str, float]:
@@ -62,14 +68,14 @@ def stall_summary(
         "expert_go_reverse": int((expert_go & expert_reverse).sum()),
         "expert_hold": int((standing & (expert[:, 0] <= 0)).sum()),
         "policy_hold": int((standing & (policy[:, 0] <= 0)).sum()),
-        "expert_go_policy_hold": int((expert_go & (policy[:, 0] <= 0)).sum()),
+        "expert_go_policy_hold": int(stall_steps(speed, expert, policy).sum()),
         "expert_go_other_gear": int((expert_go & (expert_reverse != policy_reverse)).sum()),
     }
     if go_prob is not None:
         go_prob = np.asarray(go_prob, dtype=np.float64)
         if go_prob.shape != speed.shape:
             raise ValueError(f"go_prob (T,) expected, got {go_prob.shape} for T = {len(speed)}")
-        sel = expert_go & (policy[:, 0] <= 0)
+        sel = stall_steps(speed, expert, policy)
         if np.isnan(go_prob[sel]).any():
             raise ValueError("go_prob is NaN on a standing step where the expert pulls away")
         out["go_prob_sum_expert_go_policy_hold"] = float(go_prob[sel].sum())
@@ -109,10 +115,9 @@ def variant_summary(
 ) -> dict[str, float]:
     """Over the standing steps where the expert pulls away and the policy holds: per variant the sum of the
     pull-away probability and the count of steps where it reaches 0.5 (greedy decoding would then likely go)."""
-    standing = np.abs(np.asarray(speed)) < STANDING_SPEED
-    sel = standing & (np.asarray(expert)[:, 0] > 0) & (np.asarray(policy)[:, 0] <= 0)
+    sel = stall_steps(speed, expert, policy)
     vp = np.asarray(variant_probs, dtype=np.float64)
-    if vp.shape != (len(standing), len(names)):
+    if vp.shape != (len(sel), len(names)):
         raise ValueError(f"variant_probs (T, {len(names)}) expected, got {vp.shape}")
     out: dict[str, float] = {"steps": int(sel.sum())}
     for j, name in enumerate(names):

@@ -391,25 +391,34 @@ def test_expert_large_sweep(scenario: str) -> None:
     assert s["within_target"] >= 95.0, s["imprecise"]
 
 
-def _standstill_brake_frames(scenario: str, seed: int, rolling_start: bool) -> tuple[int, bool]:
-    """Frames braking at a standstill without pedestrians (no yielding), and whether the episode parked."""
+def _drive_without_pedestrians(
+    scenario: str, seed: int, **tracker: object
+) -> tuple[list[np.ndarray], list[float], bool]:
+    """One expert episode without pedestrians (no yielding) with ``TrackerConfig`` fields overridden: per step the
+    action and the speed it acted on, and whether the episode parked."""
     from dataclasses import replace
 
     from gym_parking.expert.expert import ExpertConfig
 
     base = ExpertConfig()
-    config = replace(base, tracker=replace(base.tracker, rolling_start=rolling_start))
+    config = replace(base, tracker=replace(base.tracker, **tracker))
     env = _env(scenario, max_pedestrians=0)
     obs, _ = env.reset(seed=seed)
     expert = ParkingExpert(config, snap=True)
     expert.reset(env)
-    count = 0
+    actions, speeds = [], []
     while True:
-        a = expert.act(obs)
-        count += int(abs(float(obs["agent_pos"][0])) < 0.05 and a[0] <= -1.0)
-        obs, _, terminated, truncated, info = env.step(a)
+        actions.append(expert.act(obs))
+        speeds.append(float(obs["agent_pos"][0]))
+        obs, _, terminated, truncated, info = env.step(actions[-1])
         if terminated or truncated:
-            return count, bool(info["is_success"])
+            return actions, speeds, bool(info["is_success"])
+
+
+def _standstill_brake_frames(scenario: str, seed: int, rolling_start: bool) -> tuple[int, bool]:
+    """Frames braking at a standstill without pedestrians, and whether the episode parked."""
+    actions, speeds, parked = _drive_without_pedestrians(scenario, seed, rolling_start=rolling_start)
+    return sum(int(abs(v) < 0.05 and a[0] <= -1.0) for a, v in zip(actions, speeds, strict=True)), parked
 
 
 @pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
@@ -425,35 +434,19 @@ def test_rolling_start_cuts_standstill_braking(scenario: str) -> None:
 def test_shift_and_go_never_brakes_at_a_standstill_before_the_final_stop(scenario: str) -> None:
     """With ``shift_and_go`` (the default) and no pedestrians, every standing brake frame is part of the final
     standstill in the slot; without it, each gear change adds standing brake frames (the stall-prone labels)."""
-    from dataclasses import replace
-
-    from gym_parking.expert.expert import ExpertConfig
-
     for seed in (3, 5):
         counts = {}
         for flag in (True, False):
-            base = ExpertConfig()
-            config = replace(base, tracker=replace(base.tracker, shift_and_go=flag))
-            env = _env(scenario, max_pedestrians=0)
-            obs, _ = env.reset(seed=seed)
-            expert = ParkingExpert(config, snap=True)
-            expert.reset(env)
-            held, reverse_changes, last_reverse = [], 0, None
-            while True:
-                a = expert.act(obs)
-                held.append(abs(float(obs["agent_pos"][0])) < 0.05 and a[0] <= 0.0)
-                reverse_changes += int(last_reverse is not None and a[2] != last_reverse)
-                last_reverse = a[2]
-                obs, _, terminated, truncated, info = env.step(a)
-                if terminated or truncated:
-                    break
-            assert info["is_success"], (scenario, seed, flag)
+            actions, speeds, parked = _drive_without_pedestrians(scenario, seed, shift_and_go=flag)
+            assert parked, (scenario, seed, flag)
+            held = [abs(v) < 0.05 and a[0] <= 0.0 for a, v in zip(actions, speeds, strict=True)]
             final = len(held)
             while final > 0 and held[final - 1]:
                 final -= 1
             counts[flag] = sum(held[:final])
             if flag:
-                assert reverse_changes >= 1, "the plan should change gear at least once"
+                reverse = np.array([a[2] for a in actions])
+                assert (reverse[1:] != reverse[:-1]).any(), "the plan should change gear at least once"
         assert counts[True] == 0, counts
         assert counts[False] > 0, counts
 
