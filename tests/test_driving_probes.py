@@ -1,4 +1,4 @@
-"""The steer lock-in counts of bench/steer_lag.py on hand-made runs."""
+"""The counts of bench/steer_lag.py and bench/first_action.py on hand-made runs and controls."""
 
 import importlib.util
 from pathlib import Path
@@ -59,3 +59,21 @@ def test_a_change_never_followed_within_the_window_is_not_followed() -> None:
 def test_steer_lock_stats_rejects_mismatched_shapes() -> None:
     with pytest.raises(ValueError, match="same shape"):
         steer_lag.steer_lock_stats(np.zeros((3, 3)), np.zeros((2, 3)))
+
+
+_FA_SPEC = importlib.util.spec_from_file_location(
+    "first_action", Path(__file__).resolve().parents[1] / "bench" / "first_action.py"
+)
+first_action = importlib.util.module_from_spec(_FA_SPEC)
+_FA_SPEC.loader.exec_module(first_action)
+
+
+def test_first_actions_agree_on_gear_and_steer_not_on_the_pedal() -> None:
+    expert = np.array([0.3, -0.92, 1.0])
+    assert first_action.first_actions_agree(expert, np.array([1.0, -0.93, 1.0]))
+    # Same steer, other gear: the policy would drive forward where the expert reverses.
+    assert not first_action.first_actions_agree(expert, np.array([0.3, -0.93, 0.0]))
+    # Same gear, the wheel turned the other way (slot 5's far-ahead starts).
+    assert not first_action.first_actions_agree(np.array([0.3, 0.92, 1.0]), np.array([0.3, -0.93, 1.0]))
+    with pytest.raises(ValueError, match="shape"):
+        first_action.first_actions_agree(np.zeros(2), np.zeros(3))
