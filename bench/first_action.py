@@ -1,8 +1,9 @@
 """Does a ParkFormer checkpoint start the protocol's runs the way the expert does? The first-action probe.
 
 For every start (slot x start pose, the first repetition) of a scenario's protocol, the env is reset from the run's
-seed and options, the expert plans from that state and gives its first control, and the policy (greedy, one
-decoded step) gives its own on the same observation. A start *agrees* when the two ask for the same gear and
+seed and options, the expert plans from that state and gives its first control (the DAgger driver's expert, snapped
+to the action bins: the label the datasets record), and the policy (greedy, one decoded step) gives its own on the
+same observation. A start *agrees* when the two ask for the same gear and
 steers within ``--agree`` of each other (the pedal is not compared: the first pedal is a pull-away in both).
 Unlike ``bench/start_probe.py`` (recorded street episodes, grouped by the lane-end planter), this reads the
 held-out protocol's own starts, so a disagreement can be set beside the run's closed-loop outcome in the
@@ -40,34 +41,26 @@ def first_actions_agree(expert: np.ndarray, policy: np.ndarray, agree: float = A
 
 def first_action_probe(args: argparse.Namespace) -> dict[str, Any]:
     import gymnasium as gym
-    import torch
-    from lerobot.envs import preprocess_observation
-    from lerobot.utils.constants import ACTION
 
     import gym_parking  # noqa: F401
-    from lerobot_parkformer.benchmark import protocol as P
-    from lerobot_parkformer.benchmark import runner as R
+    from lerobot_parkformer.benchmark.protocol import make_runs
+    from lerobot_parkformer.benchmark.runner import env_config_for
+    from lerobot_parkformer.dagger import DaggerDriver
 
     t0 = time.perf_counter()
-    runs = [r for r in P.make_runs(args.scenario) if r.repetition == 0]
-    lp = R.load_policy(args.checkpoint, args.scenario)
-    cfg = lp.env_cfg
+    runs = [r for r in make_runs(args.scenario) if r.repetition == 0]
+    # The DAgger driver holds both: the expert as it labels the datasets and the policy behind lerobot-eval's
+    # processors (the loop of bench/labelled_rollouts.py).
+    driver = DaggerDriver(args.checkpoint, expert_share=0.0)
+    cfg = env_config_for(args.checkpoint, args.scenario)
     env = gym.make(cfg.gym_id, disable_env_checker=cfg.disable_env_checker, **cfg.gym_kwargs)
     starts = []
     try:
         for run in runs:
             obs, _ = env.reset(seed=run.seed, options=run.reset_options())
-            expert = R.make_expert()
-            expert.reset(env.unwrapped)
-            e_act = np.asarray(expert.act(obs), dtype=np.float64)
-            lp.policy.reset()
-            observation = preprocess_observation(R._stack_obs([obs]))
-            observation["task"] = [env.unwrapped.task_description]
-            observation = lp.preprocessor(lp.env_preprocessor(observation))
-            with torch.inference_mode():
-                action = lp.policy.select_action(observation)
-            action = lp.env_postprocessor({ACTION: lp.postprocessor(action)})[ACTION]
-            p_act = action.to("cpu").numpy()[0].astype(np.float64)
+            driver.reset(env)
+            e_act = np.asarray(driver.expert.act(obs), dtype=np.float64)
+            p_act = driver.policy_action(obs).astype(np.float64)
             target = env.unwrapped.scene.target
             starts.append(
                 {
