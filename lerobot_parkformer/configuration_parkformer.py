@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from lerobot.configs import NormalizationMode, PreTrainedConfig
@@ -119,6 +120,12 @@ class ParkformerConfig(PreTrainedConfig):
     dataset mean, so the policy cannot use them while its layer shapes stay those of a checkpoint it fine-tunes.
     ``[1]`` removes the acceleration, which is the previous step's pedal: a shortcut by which a cloned policy keeps
     braking because it was braking (``docs/benchmark.md``, session 6)."""
+    ego_state_noise_std: list[float] = field(default_factory=list)
+    """Standard deviation of Gaussian noise added, in training only, to each ``ego_state_indices`` entry after
+    normalization (so in units of the dataset's std; empty = no noise, else one value per entry). A cloned policy
+    reads its own executed steer and pedal back from the state and keeps them (the "copycat" shortcut;
+    ``docs/benchmark.md``, sessions 6 and 12); noise weakens that shortcut without taking the input away, as
+    ``ego_state_knockout`` does. Evaluation always sees the clean state."""
     d_motion: int = 32
     """Width of the motion-context tokens (paper: 64)."""
     ped_hidden: int = 32
@@ -258,6 +265,16 @@ class ParkformerConfig(PreTrainedConfig):
                 f"ego_state_knockout {self.ego_state_knockout} must be a subset of ego_state_indices "
                 f"{self.ego_state_indices}"
             )
+        if self.ego_state_noise_std:
+            if len(self.ego_state_noise_std) != len(self.ego_state_indices):
+                raise ValueError(
+                    f"ego_state_noise_std needs one value per ego_state_indices entry "
+                    f"({len(self.ego_state_indices)}), got {self.ego_state_noise_std}"
+                )
+            if not all(math.isfinite(v) and v >= 0 for v in self.ego_state_noise_std):
+                raise ValueError(
+                    f"ego_state_noise_std must be finite and >= 0, got {self.ego_state_noise_std}"
+                )
         if self.start_loss_seconds <= 0:
             raise ValueError(f"start_loss_seconds must be > 0, got {self.start_loss_seconds}")
         if self.standstill_speed <= 0:

@@ -135,6 +135,10 @@ class EgoPedestrianEncoder(nn.Module):
         self.state_index = list(config.ego_state_indices)
         # Positions (within the selected entries) that are fed as 0, the normalized dataset mean.
         self.knockout = [self.state_index.index(i) for i in config.ego_state_knockout]
+        # Training-only Gaussian noise per selected entry (normalized units); a buffer so it follows .to(device).
+        noise = list(config.ego_state_noise_std) or [0.0] * len(self.state_index)
+        self.register_buffer("ego_noise_std", torch.tensor(noise, dtype=torch.float32), persistent=False)
+        self.use_noise = any(v > 0 for v in noise)
         self.use_pedestrians = config.use_pedestrians
         self.ego_mlp = MLP(len(self.state_index), d, d)
         self.register_buffer("ego_pe", sincos_1d(n_tokens, d), persistent=False)
@@ -167,6 +171,8 @@ class EgoPedestrianEncoder(nn.Module):
         if self.knockout:
             ego_in = ego_in.clone()
             ego_in[:, self.knockout] = 0.0
+        if self.training and self.use_noise:
+            ego_in = ego_in + torch.randn_like(ego_in) * self.ego_noise_std
         ego = self.ego_mlp(ego_in)  # (B, d)
         x = self.ego_norm(ego[:, None] + self.ego_pe)  # (B, n_tokens, d)
         if not self.use_pedestrians:

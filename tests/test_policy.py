@@ -413,6 +413,37 @@ def test_ego_state_knockout_removes_the_entry_from_the_policy():
         ParkformerConfig(ego_state_indices=[0, 2, 3], ego_state_knockout=[1])
 
 
+def test_ego_state_noise_is_training_only_and_per_entry():
+    noisy = _policy(ego_state_noise_std=[0.0, 0.0, 0.5, 0.0], dropout=0.0)
+    batch = synthetic_batch(2)
+    noisy.train()
+    with torch.no_grad():
+        torch.manual_seed(0)
+        first = noisy.model.encode(batch)[0]
+        torch.manual_seed(1)
+        second = noisy.model.encode(batch)[0]
+        torch.manual_seed(1)
+        again = noisy.model.encode(batch)[0]
+    assert (first - second).abs().max() > 1e-4  # training draws new noise
+    assert torch.equal(second, again)  # from torch's seeded generator
+    noisy.eval()
+    with torch.no_grad():
+        e1 = noisy.model.encode(batch)[0]
+        e2 = noisy.model.encode(batch)[0]
+    assert torch.equal(e1, e2)  # evaluation sees the clean state
+    # Only the steer entry is noised: with dropout off, zero std everywhere gives the clean encoding in training.
+    clean = _policy(ego_state_noise_std=[0.0, 0.0, 0.0, 0.0], dropout=0.0)
+    clean.train()
+    with torch.no_grad():
+        c1 = clean.model.encode(batch)[0]
+        c2 = clean.model.encode(batch)[0]
+    assert torch.equal(c1, c2)
+    with pytest.raises(ValueError, match="ego_state_noise_std"):
+        ParkformerConfig(ego_state_noise_std=[0.5])
+    with pytest.raises(ValueError, match="ego_state_noise_std"):
+        ParkformerConfig(ego_state_noise_std=[0.0, -1.0, 0.0, 0.0])
+
+
 def test_the_papers_ego_state_reads_speed_and_acceleration_only():
     paper = _policy(ego_state_indices=[0, 1])
     paper.eval()
