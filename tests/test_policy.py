@@ -415,8 +415,14 @@ def test_ego_state_knockout_removes_the_entry_from_the_policy():
 
 def test_ego_state_noise_is_training_only_and_per_entry():
     noisy = _policy(ego_state_noise_std=[0.0, 0.0, 0.5, 0.0], dropout=0.0)
+    clean = _policy(dropout=0.0)
+    clean.load_state_dict(noisy.state_dict())  # the same weights, no noise
     batch = synthetic_batch(2)
+    seen = []
+    noisy.model.motion.ego_mlp.register_forward_pre_hook(lambda _m, args: seen.append(args[0].clone()))
+    clean.model.motion.ego_mlp.register_forward_pre_hook(lambda _m, args: seen.append(args[0].clone()))
     noisy.train()
+    clean.train()
     with torch.no_grad():
         torch.manual_seed(0)
         first = noisy.model.encode(batch)[0]
@@ -424,20 +430,18 @@ def test_ego_state_noise_is_training_only_and_per_entry():
         second = noisy.model.encode(batch)[0]
         torch.manual_seed(1)
         again = noisy.model.encode(batch)[0]
+        clean.model.encode(batch)
     assert (first - second).abs().max() > 1e-4  # training draws new noise
     assert torch.equal(second, again)  # from torch's seeded generator
+    noised_in, clean_in = seen[0], seen[-1]
+    differs = (noised_in - clean_in).abs() > 1e-6  # (B, S)
+    assert differs[:, 2].all() and not differs[:, [0, 1, 3]].any()  # only the steer entry is noised
+    # Again: the training passes above moved the two networks' norm statistics apart.
+    clean.load_state_dict(noisy.state_dict())
     noisy.eval()
-    with torch.no_grad():
-        e1 = noisy.model.encode(batch)[0]
-        e2 = noisy.model.encode(batch)[0]
-    assert torch.equal(e1, e2)  # evaluation sees the clean state
-    # Only the steer entry is noised: with dropout off, zero std everywhere gives the clean encoding in training.
-    clean = _policy(ego_state_noise_std=[0.0, 0.0, 0.0, 0.0], dropout=0.0)
-    clean.train()
-    with torch.no_grad():
-        c1 = clean.model.encode(batch)[0]
-        c2 = clean.model.encode(batch)[0]
-    assert torch.equal(c1, c2)
+    clean.eval()
+    with torch.no_grad():  # evaluation sees the clean state
+        assert torch.equal(noisy.model.encode(batch)[0], clean.model.encode(batch)[0])
     with pytest.raises(ValueError, match="ego_state_noise_std"):
         ParkformerConfig(ego_state_noise_std=[0.5])
     with pytest.raises(ValueError, match="ego_state_noise_std"):
