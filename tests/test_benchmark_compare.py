@@ -1,0 +1,106 @@
+"""Row-against-row comparison of two benchmark tables: Fisher's exact test and the run pairing."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from lerobot_parkformer.benchmark import compare as C
+from lerobot_parkformer.benchmark import metrics as M
+
+
+def test_fisher_exact_matches_known_values() -> None:
+    # Fisher's lady tasting tea: 3 of 4 against 1 of 4 -> p = 34/70.
+    assert C.fisher_exact_two_sided(3, 4, 1, 4) == pytest.approx(34 / 70, rel=1e-12)
+    # All against none in 10 + 10: 2 / C(20, 10).
+    assert C.fisher_exact_two_sided(10, 10, 0, 10) == pytest.approx(2 / math.comb(20, 10), rel=1e-12)
+    # Equal proportions: the observed table is the most likely one, so every table counts and p = 1.
+    assert C.fisher_exact_two_sided(5, 10, 5, 10) == pytest.approx(1.0)
+    # Symmetric in the two arms and under swapping success / failure.
+    p = C.fisher_exact_two_sided(244, 384, 220, 384)
+    assert p == pytest.approx(C.fisher_exact_two_sided(220, 384, 244, 384), rel=1e-12)
+    assert p == pytest.approx(C.fisher_exact_two_sided(384 - 244, 384, 384 - 220, 384), rel=1e-12)
+    assert 0.08 < p < 0.10  # the session-14 street SR comparison quoted in docs/benchmark.md (p 0.09)
+    # Degenerate margins: no successes at all.
+    assert C.fisher_exact_two_sided(0, 5, 0, 7) == 1.0
+    with pytest.raises(ValueError, match="0 <= k <= n"):
+        C.fisher_exact_two_sided(6, 5, 0, 5)
+
+
+def _run(slot: int, pose: int, rep: int, termination: str, collided: tuple[str, ...] = ()) -> dict:
+    rec = M.RunRecord(
+        scenario="parallel",
+        target_slot=slot,
+        start_pose_index=pose,
+        repetition=rep,
+        seed=1000 * slot + 10 * pose + rep,
+        termination=termination,
+        position_error=0.0,
+        orientation_error=0.0,
+        longitudinal_error=0.0,
+        lateral_error=0.0,
+        elapsed_time=10.0,
+        steps=100,
+        final_pose=(0.0, 0.0, 0.0),
+        slot_pose=(0.0, 0.0, 0.0),
+        collided_with=list(collided),
+    )
+    return rec.to_dict()
+
+
+def _table(path: Path, row: str, outcomes: list[str], digest: str = "abc") -> Path:
+    runs = []
+    for i, what in enumerate(outcomes):
+        slot, pose = (1, 0) if i < 4 else (5, 1)
+        kind, _, hit = what.partition(":")
+        runs.append(_run(slot, pose, i % 4, kind, (hit,) if hit else ()))
+    table = {"scenarios": {"parallel": {"protocol": {"digest": digest}, "rows": {row: {"runs": runs}}}}}
+    path.write_text(json.dumps(table))
+    return path
+
+
+def test_compare_counts_each_event_per_group(tmp_path: Path) -> None:
+    a = _table(tmp_path / "a.json", "a", ["success"] * 4 + ["collision:obstacle"] * 4)
+    b = _table(
+        tmp_path / "b.json",
+        "b",
+        ["success", "success", "timeout", "collision:vehicle"] + ["success"] * 3 + ["collision:obstacle"],
+    )
+    name_a, ra = C.load_row(str(a))  # a single row: the name may be left out
+    name_b, rb = C.load_row(f"{b}:b")
+    assert (name_a, name_b) == ("a", "b")
+    rows = {r["what"]: r for r in C.compare_scenario(ra["parallel"], rb["parallel"], by_pose=True)}
+    assert (rows["SR"]["a"], rows["SR"]["b"], rows["SR"]["n"]) == (4, 5, 8)
+    assert (rows["CR"]["a"], rows["CR"]["b"]) == (4, 2)
+    assert (rows["TR"]["a"], rows["TR"]["b"]) == (0, 1)
+    assert (rows["collision with obstacle"]["a"], rows["collision with obstacle"]["b"]) == (4, 1)
+    assert (rows["collision with vehicle"]["a"], rows["collision with vehicle"]["b"]) == (0, 1)
+    # Per slot and per (slot, pose): counted over that group's runs only.
+    assert (rows["slot 1"]["a"], rows["slot 1"]["b"], rows["slot 1"]["n"]) == (4, 2, 4)
+    assert (rows["slot 5 pose 1"]["a"], rows["slot 5 pose 1"]["b"], rows["slot 5 pose 1"]["n"]) == (0, 3, 4)
+    assert rows["slot 5 pose 1"]["p"] == pytest.approx(C.fisher_exact_two_sided(0, 4, 3, 4))
+    # The CLI prints the same table.
+    assert C.main([str(a), f"{b}:b", "--by-pose", "--json", str(tmp_path / "cmp.json")]) == 0
+    saved = json.loads((tmp_path / "cmp.json").read_text())
+    assert saved["scenarios"]["parallel"][0] == {"what": "SR", "a": 4, "b": 5, "n": 8, "p": rows["SR"]["p"]}
+
+
+def test_compare_refuses_rows_that_do_not_pair_up(tmp_path: Path) -> None:
+    a = _table(tmp_path / "a.json", "a", ["success"] * 8, digest="one")
+    b = _table(tmp_path / "b.json", "b", ["success"] * 8, digest="two")
+    _, ra = C.load_row(str(a))
+    _, rb = C.load_row(str(b))
+    with pytest.raises(ValueError, match="different protocols"):
+        C.compare_scenario(ra["parallel"], rb["parallel"])
+    with pytest.raises(ValueError, match="no row 'c'"):
+        C.load_row(f"{a}:c")
+    with pytest.raises(ValueError, match="no such file"):
+        C.load_row(str(tmp_path / "missing.json"))
+    (tmp_path / "bad.json").write_text("{not json")
+    with pytest.raises(ValueError, match="not valid JSON"):
+        C.load_row(str(tmp_path / "bad.json"))
+    with pytest.raises(SystemExit, match="different protocols"):
+        C.main([str(a), str(b)])
