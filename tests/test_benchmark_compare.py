@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gzip
 import json
 import math
 from pathlib import Path
@@ -99,6 +100,12 @@ def test_compare_refuses_rows_that_do_not_pair_up(tmp_path: Path) -> None:
         C.load_row(f"{a}:c")
     with pytest.raises(ValueError, match="no such file"):
         C.load_row(str(tmp_path / "missing.json"))
+    gz = tmp_path / "a.json.gz"
+    gz.write_bytes(gzip.compress(a.read_bytes()))
+    assert C.load_row(f"{gz}:a")[1] == ra  # the gzipped table reads the same
+    (tmp_path / "cut.json.gz").write_bytes(gz.read_bytes()[:20])
+    with pytest.raises(ValueError, match="not a readable gzip file"):
+        C.load_row(str(tmp_path / "cut.json.gz"))
     (tmp_path / "bad.json").write_text("{not json")
     with pytest.raises(ValueError, match="not valid JSON"):
         C.load_row(str(tmp_path / "bad.json"))

@@ -6,6 +6,8 @@ re-measure them from two ``table.json`` files written by ``parking-benchmark``.
     python -m lerobot_parkformer.benchmark.compare /tmp/bench_a/table.json:rowA /tmp/bench_b/table.json:rowB \
         [--scenario parallel] [--by-pose]
 
+(``table.json.gz`` works too: the per-run tables kept under ``docs/results/`` are gzipped.)
+
 For each scenario both files hold (or ``--scenario``), it prints the counts of row A and row B over their runs and the
 two-sided p of Fisher's exact test on the 2 x 2 table (A: k1 of n1, B: k2 of n2) for SR, strict SR, CR, TR, each
 collision kind, each target slot's successes and, with ``--by-pose``, each (slot, start pose)'s successes. The two
@@ -17,6 +19,7 @@ below 0.05 by chance, which is why the docs quote the headline rates first.
 from __future__ import annotations
 
 import argparse
+import gzip
 import json
 import math
 from collections import Counter
@@ -50,7 +53,7 @@ def fisher_exact_two_sided(k1: int, n1: int, k2: int, n2: int) -> float:
 
 
 def load_row(spec: str) -> tuple[str, dict]:
-    """``path/table.json[:ROW]`` -> (row name, {scenario: {"protocol": ..., "row": entry}}).
+    """``path/table.json[:ROW]`` (or a gzipped ``table.json.gz``) -> (row name, {scenario: {"protocol": .., "row": ..}}).
 
     Raises ValueError naming the problem: a missing file, a file that is not a benchmark table, an unknown row, or
     a row left unnamed in a file that holds several.
@@ -60,8 +63,11 @@ def load_row(spec: str) -> tuple[str, dict]:
     if not path.is_file():
         raise ValueError(f"{spec}: no such file {path}")
     try:
-        table = json.loads(path.read_text())
-    except json.JSONDecodeError as exc:
+        raw = gzip.decompress(path.read_bytes()) if path.suffix == ".gz" else path.read_bytes()
+        table = json.loads(raw)
+    except (OSError, EOFError) as exc:  # a truncated or non-gzip ".gz"
+        raise ValueError(f"{path}: not a readable gzip file ({exc})") from exc
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise ValueError(f"{path}: not valid JSON ({exc})") from exc
     scenarios = table.get("scenarios") if isinstance(table, dict) else None
     if not isinstance(scenarios, dict) or not scenarios:
