@@ -22,10 +22,10 @@ import argparse
 import gzip
 import json
 import math
-from collections import Counter
+from collections import defaultdict
 from pathlib import Path
 
-from .metrics import STRICT_OVERLAP, RunRecord, record_overlap
+from .metrics import RunRecord, summarize
 
 
 def fisher_exact_two_sided(k1: int, n1: int, k2: int, n2: int) -> float:
@@ -89,32 +89,37 @@ def load_row(spec: str) -> tuple[str, dict]:
     return row, out
 
 
-def _outcomes(runs: list[dict]) -> dict[str, Counter]:
-    """Per-run records -> counters of the events compared (each a count of runs)."""
-    headline: Counter = Counter()
-    collided: Counter = Counter()
-    slot: Counter = Counter()
-    pose: Counter = Counter()
-    for d in runs:
-        r = RunRecord.from_dict(d)
-        headline["SR"] += r.success
-        headline["strict SR"] += r.success and record_overlap(r) >= STRICT_OVERLAP
-        headline["CR"] += r.collision
-        headline["TR"] += r.timeout
-        if r.collision:
-            for what in set(r.collided_with or ["unknown"]):
-                collided[f"collision with {what}"] += 1
-        slot[f"slot {r.target_slot}"] += r.success
-        pose[f"slot {r.target_slot} pose {r.start_pose_index}"] += r.success
-    return {"headline": headline, "collided": collided, "slot": slot, "pose": pose}
+_HEADLINE = ("SR", "strict SR", "CR", "TR")
 
 
-def _group_sizes(runs: list[dict]) -> dict[str, int]:
-    n: Counter = Counter()
-    for d in runs:
-        n[f"slot {d['target_slot']}"] += 1
-        n[f"slot {d['target_slot']} pose {d['start_pose_index']}"] += 1
-    return dict(n)
+def _counts(runs: list[dict]) -> list[tuple[str, int, int]]:
+    """Per-run records -> [(event, runs with it, runs it is counted over), ...].
+
+    The headline rates, collision kinds and per-slot successes are ``metrics.summarize``'s own counts (so they are
+    those of the row's ``table.md``); the per-(slot, start pose) successes are added here.
+    """
+    records = [RunRecord.from_dict(d) for d in runs]
+    m = summarize(records)
+    n = m["n_runs"]
+    out = [
+        (name, m[key]["k"], n) for name, key in zip(_HEADLINE, ("SR", "strict_SR", "CR", "TR"), strict=True)
+    ]
+    out += [(f"collision with {what}", k, n) for what, k in m["collided_with"].items()]
+    out += [(f"slot {slot}", v["k"], v["n"]) for slot, v in m["per_slot"].items()]
+    poses: dict[tuple[int, int], list[bool]] = defaultdict(list)
+    for r in records:
+        poses[(r.target_slot, r.start_pose_index)].append(r.success)
+    out += [(f"slot {s} pose {i}", sum(v), len(v)) for (s, i), v in sorted(poses.items())]
+    return out
+
+
+def _display_order(what: str) -> tuple:
+    """Headline rates, then collision kinds (alphabetical), then slots, then (slot, pose)s, numerically."""
+    if what in _HEADLINE:
+        return (0, _HEADLINE.index(what))
+    if what.startswith("collision with "):
+        return (1, what)
+    return (3 if " pose " in what else 2, tuple(int(t) for t in what.split() if t.isdigit()))
 
 
 def compare_scenario(a: dict, b: dict, by_pose: bool = False) -> list[dict]:
@@ -128,25 +133,16 @@ def compare_scenario(a: dict, b: dict, by_pose: bool = False) -> list[dict]:
     runs_a, runs_b = a["row"]["runs"], b["row"]["runs"]
     if len(runs_a) != len(runs_b):
         raise ValueError(f"the rows hold {len(runs_a)} and {len(runs_b)} runs of the same protocol")
-    n = len(runs_a)
-    oa, ob = _outcomes(runs_a), _outcomes(runs_b)
-    sizes = _group_sizes(runs_a)
-    groups = ["headline", "collided", "slot"] + (["pose"] if by_pose else [])
+    ca, cb = _counts(runs_a), _counts(runs_b)
+    sizes = {what: n for what, _, n in ca + cb}
+    ka, kb = {what: k for what, k, _ in ca}, {what: k for what, k, _ in cb}
+    events = sorted(set(ka) | set(kb), key=_display_order)
     out = []
-    for g in groups:
-        keys = list(oa[g]) + [k for k in ob[g] if k not in oa[g]]
-        if g == "headline":
-            keys = ["SR", "strict SR", "CR", "TR"]
-        elif g != "collided":
-            keys = sorted(keys, key=lambda s: [int(t) for t in s.split() if t.isdigit()])
-        else:
-            keys = sorted(keys)
-        for k in keys:
-            size = sizes.get(k, n)
-            ka, kb = int(oa[g][k]), int(ob[g][k])
-            out.append(
-                {"what": k, "a": ka, "b": kb, "n": size, "p": fisher_exact_two_sided(ka, size, kb, size)}
-            )
+    for what in events:
+        if " pose " in what and not by_pose:
+            continue
+        x, y, size = ka.get(what, 0), kb.get(what, 0), sizes[what]
+        out.append({"what": what, "a": x, "b": y, "n": size, "p": fisher_exact_two_sided(x, size, y, size)})
     return out
 
 
