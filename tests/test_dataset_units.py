@@ -74,6 +74,29 @@ def test_settings_roundtrip_and_fingerprint() -> None:
     assert RecordSettings.from_dict(lanes.to_dict()) == lanes and lanes.fingerprint() != s.fingerprint()
     with pytest.raises(ValueError, match="lane_end_prob"):
         RecordSettings(lane_end_prob=-0.1)
+    # So are the start options.
+    assert "start_distance" not in s.to_dict() and "start_side" not in s.to_dict()
+    starts = RecordSettings(episodes=6, start_distance=(6.5, 8.5), start_side="ahead")
+    assert RecordSettings.from_dict(starts.to_dict()) == starts
+    assert starts.fingerprint() != RecordSettings(episodes=6).fingerprint()
+    assert RecordSettings(episodes=6, start_side="behind").fingerprint() != starts.fingerprint()
+    with pytest.raises(ValueError, match="start_side"):
+        RecordSettings(start_side="left")
+    with pytest.raises(ValueError, match="start_distance"):
+        RecordSettings(start_distance=(9.0, 8.0))
+
+
+def test_cli_parses_the_start_options() -> None:
+    from parking_dataset.cli import build_parser
+
+    parser = build_parser()
+    args = parser.parse_args(["record", "--start-distance", "6.5,8.5", "--start-side", "ahead"])
+    assert args.start_distance == (6.5, 8.5) and args.start_side == "ahead"
+    args = parser.parse_args(["record"])
+    assert args.start_distance == RecordSettings.start_distance and args.start_side == "any"
+    for bad in (["--start-distance", "7"], ["--start-distance", "8,6"], ["--start-side", "left"]):
+        with pytest.raises(SystemExit):
+            parser.parse_args(["record", *bad])
 
 
 def test_manifest_refuses_other_settings(tmp_path) -> None:

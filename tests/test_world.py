@@ -10,7 +10,7 @@ import pytest
 
 import gym_parking
 from gym_parking.env import ParkingEnv, slot_errors
-from gym_parking.layout import PLANTER_COLOUR, LayoutOptions, make_scene, split_slots
+from gym_parking.layout import PLANTER_COLOUR, LayoutOptions, make_scene, sample_start, split_slots
 from gym_parking.pedestrians import Pedestrian, PedestrianTracker, step_pedestrian
 from gym_parking.vehicle import FORWARD, REVERSE, VehicleParams, VehicleState, step_vehicle
 
@@ -124,6 +124,65 @@ def test_lane_end_planters_close_the_street_beside_the_target() -> None:
     assert {a for _, a in sides} == {True, False}
     with pytest.raises(ValueError, match="par_lane_end_prob"):
         LayoutOptions(scenario="parallel", par_lane_end_prob=1.5)
+
+
+def _slot_ahead(pose: tuple[float, float, float], slot_x: float) -> bool:
+    """Whether the slot centre lies ahead of the car along its (lane-aligned) heading."""
+    x, _, yaw = pose
+    return (slot_x - x) * math.cos(yaw) > 0
+
+
+@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
+def test_start_side_forces_the_slot_ahead_or_behind(scenario: str) -> None:
+    params = VehicleParams()
+    opts = LayoutOptions(scenario=scenario)
+    counts = {"any": 0, "ahead": 0, "behind": 0}
+    n = 200
+    for seed in range(n):
+        scene = make_scene(opts, np.random.default_rng(seed))
+        t = scene.target
+        poses = {
+            side: sample_start(scene, np.random.default_rng(10_000 + seed), params, (6.5, 8.5), side)
+            for side in counts
+        }
+        for side, pose in poses.items():
+            counts[side] += _slot_ahead(pose, t.x)
+            assert 6.5 - 1e-9 <= math.hypot(pose[0] - t.x, pose[1] - t.y) <= 8.5 + 1e-9 or (
+                # a distance inside the lateral offset is pushed out to it + 0.5 m (as in the world's sampler)
+                abs(math.hypot(pose[0] - t.x, pose[1] - t.y) - (abs(pose[1] - t.y) + 0.5)) < 1e-9
+            )
+        # The same draws whatever the side: the lot keeps the car's place and turns it, the street keeps the
+        # distance along the lane and puts the car before or past the slot.
+        if scenario == "perpendicular":
+            assert poses["ahead"][:2] == poses["behind"][:2] == poses["any"][:2]
+            assert abs(abs(poses["ahead"][2] - poses["behind"][2]) - math.pi) < 1e-12
+        else:
+            assert all(p[2] == 0.0 for p in poses.values())
+            assert abs(poses["ahead"][0] - t.x) == pytest.approx(abs(poses["behind"][0] - t.x))
+    assert counts["ahead"] == n and counts["behind"] == 0
+    # The world's own mixture: the lot 50 / 50, the street 30 % ahead.
+    share = counts["any"] / n
+    assert (0.4 < share < 0.6) if scenario == "perpendicular" else (0.2 < share < 0.4)
+    with pytest.raises(ValueError, match="start side"):
+        sample_start(scene, np.random.default_rng(0), params, side="left")
+
+
+def test_env_start_options_are_checked_and_applied() -> None:
+    env = ParkingEnv(use_cameras=False, render_mode=None, start_distance=(6.5, 8.5), start_side="ahead")
+    for seed in range(5):
+        env.reset(seed=seed)
+        assert _slot_ahead((env.ego.x, env.ego.y, env.ego.yaw), env.scene.target.x)
+    # The parked cars of a seed do not depend on the start options.
+    plain = ParkingEnv(use_cameras=False, render_mode=None)
+    plain.reset(seed=3)
+    env.reset(seed=3)
+    assert plain.scene.boxes == env.scene.boxes
+    with pytest.raises(ValueError, match="start_side"):
+        ParkingEnv(use_cameras=False, render_mode=None, start_side="sideways")
+    with pytest.raises(ValueError, match="start_distance"):
+        ParkingEnv(use_cameras=False, render_mode=None, start_distance=(5.0, 4.0))
+    with pytest.raises(ValueError, match="start_distance"):
+        ParkingEnv(use_cameras=False, render_mode=None, start_distance=(float("nan"), 4.0))
 
 
 def test_invalid_options_fail_at_construction() -> None:

@@ -13,7 +13,7 @@ from lerobot.datasets.utils import create_lerobot_dataset_card
 from gym_parking.action_bins import ActionBins
 
 from .metadata import DATASET_RELPATH, RIG_RELPATH
-from .settings import RETRY_SEED_STRIDE
+from .settings import RETRY_SEED_STRIDE, START_DISTANCE
 
 TAGS = ["parking", "autonomous-driving", "parkformer", "gym_parking", "pedestrians", "imitation-learning"]
 LICENSE = "apache-2.0"
@@ -130,6 +130,15 @@ def _making_text(info: dict[str, Any]) -> str:
         if lane_end
         else ""
     )
+    lo, hi = settings.get("start_distance", START_DISTANCE)
+    side = settings.get("start_side", "any")
+    if (lo, hi) != tuple(START_DISTANCE) or side != "any":
+        where = {
+            "any": "",
+            "ahead": ", the target slot ahead of the car",
+            "behind": ", the car past the slot",
+        }[side]
+        lane_ends += f"\n- start poses: {lo:g}-{hi:g} m from the slot centre{where} (training-time option)"
     return f"""- generator: `parking-dataset record`, settings fingerprint `{info["settings_fingerprint"]}`; full
   settings in `meta/parking_dataset.json`
 - target slots: split `{settings["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones){lane_ends}

@@ -18,6 +18,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from gym_parking.layout import START_SIDES
+
 from .settings import DEFAULT_REPO_ID, PAPER_EPISODES, SCENARIOS, QualityFilter, RecordSettings
 
 EXIT_INVALID = 1
@@ -43,6 +45,18 @@ def _image_size(text: str) -> tuple[int, int]:
     if len(parts) == 2:
         return int(parts[0]), int(parts[1])
     raise argparse.ArgumentTypeError(f"image size must be N or HxW, got {text!r}")
+
+
+def _distance_range(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"a distance range must be LOW,HIGH in metres, got {text!r}"
+        ) from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
+        raise argparse.ArgumentTypeError(f"a distance range needs 0 <= LOW <= HIGH, got {text!r}")
+    return lo, hi
 
 
 def _scenarios(text: str) -> tuple[str, ...]:
@@ -121,6 +135,21 @@ def build_parser() -> argparse.ArgumentParser:
         default=0.0,
         help="street only: probability that a planter closes the parking lane right ahead of or behind the target "
         "slot (a training-time randomisation; default 0, the protocol's fixed street)",
+    )
+    rec.add_argument(
+        "--start-distance",
+        type=_distance_range,
+        default=RecordSettings.start_distance,
+        metavar="LOW,HIGH",
+        help="range of the start pose's distance to the slot centre, m (default 4,10: the world's band; a "
+        "training-time option for oversampling one kind of start)",
+    )
+    rec.add_argument(
+        "--start-side",
+        choices=START_SIDES,
+        default=RecordSettings.start_side,
+        help="where the target slot lies along the start heading: ahead (the car drives towards it), behind (it "
+        "has driven past it) or any (default: the world's mixture, lot 50/50, street 30 %% ahead)",
     )
     rec.add_argument(
         "--max-steps",
@@ -261,6 +290,8 @@ def _cmd_record(args: argparse.Namespace) -> int:
         dagger_stall_takeover_s=args.dagger_stall_takeover,
         dagger_takeover_steps=args.dagger_takeover_steps,
         lane_end_prob=args.lane_end_prob,
+        start_distance=args.start_distance,
+        start_side=args.start_side,
     )
     if args.push_to_hub:
         try:

@@ -14,6 +14,7 @@ from importlib import metadata
 from typing import Any
 
 from gym_parking.features import IMAGE_SIZE, MAX_PEDESTRIANS
+from gym_parking.layout import START_SIDES
 
 DEFAULT_REPO_ID = "lerobot_parkformer/parking_expert"
 SCENARIOS: tuple[str, ...] = ("perpendicular", "parallel")
@@ -27,6 +28,16 @@ RETRY_SEED_STRIDE = 1_000_000
 replaced by a fresh one that no other slot uses, independent of the number of workers and of interruptions."""
 FORMAT_VERSION = 1
 """Version of the layout of our extra metadata files (meta/parking_*.json)."""
+
+
+START_DISTANCE: tuple[float, float] = (4.0, 10.0)
+"""The world's start band (``ParkingEnv.start_distance``'s default), m."""
+_LATER_FIELDS: dict[str, Any] = {
+    "lane_end_prob": 0.0,
+    "start_distance": list(START_DISTANCE),
+    "start_side": "any",
+}
+"""Settings added after the first recordings, with the defaults at which ``to_dict`` leaves them out."""
 
 
 def generator_version() -> str:
@@ -107,6 +118,12 @@ class RecordSettings:
     """Street only: probability that a planter closes the parking lane right beside the target slot, ahead of it or
     behind it (a fair coin; ``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end
     directly ahead or behind."""
+    start_distance: tuple[float, float] = START_DISTANCE
+    """Range of the start pose's distance to the slot centre, m (``ParkingEnv.start_distance``; default the
+    world's 4-10 m band). A training-time option, like ``start_side``, for oversampling one kind of start."""
+    start_side: str = "any"
+    """Where the target slot lies along the start heading: ``any`` (the world's mixture), ``ahead`` or ``behind``
+    (``layout.START_SIDES``)."""
 
     def __post_init__(self) -> None:
         if self.episodes < 1:
@@ -131,6 +148,11 @@ class RecordSettings:
             raise ValueError("driver='dagger' and dagger_policy (the checkpoint that drives) go together")
         if not (0.0 <= self.lane_end_prob <= 1.0):
             raise ValueError(f"lane_end_prob must be in [0, 1], got {self.lane_end_prob}")
+        lo, hi = self.start_distance
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
+            raise ValueError(f"start_distance must be 0 <= low <= high (m), got {self.start_distance}")
+        if self.start_side not in START_SIDES:
+            raise ValueError(f"start_side must be one of {START_SIDES}, got {self.start_side!r}")
         if not (0.0 <= self.dagger_expert_share <= 1.0):
             raise ValueError(f"dagger_expert_share must be in [0, 1], got {self.dagger_expert_share}")
         if self.dagger_stall_takeover_s is not None and (
@@ -154,11 +176,13 @@ class RecordSettings:
         return {s: n + (1 if i < k else 0) for i, s in enumerate(self.scenarios)}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able form (tuples become lists). ``lane_end_prob`` is left out at its default, 0, so that the
-        fingerprints of recordings made before it existed stay valid (an interrupted one still resumes)."""
+        """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance`` and ``start_side`` are left
+        out at their defaults so that the fingerprints of recordings made before they existed stay valid (an
+        interrupted one still resumes)."""
         data = json.loads(json.dumps(asdict(self)))
-        if data["lane_end_prob"] == 0.0:
-            del data["lane_end_prob"]
+        for key, default in _LATER_FIELDS.items():
+            if data[key] == default:
+                del data[key]
         return data
 
     @classmethod
@@ -168,6 +192,8 @@ class RecordSettings:
         data["scenarios"] = tuple(data["scenarios"])
         data["image_size"] = tuple(data["image_size"])
         data["quality"] = QualityFilter(**data["quality"])
+        if "start_distance" in data:
+            data["start_distance"] = tuple(data["start_distance"])
         return cls(**data)
 
     def fingerprint(self) -> str:

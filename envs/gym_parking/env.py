@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .features import MAX_PEDESTRIANS, PED_FEATURES, PED_HISTORY
-from .layout import LayoutOptions, Scene, make_scene, sample_start, split_slots
+from .layout import START_SIDES, LayoutOptions, Scene, make_scene, sample_start, split_slots
 from .pedestrians import PedestrianTracker, spawn_pedestrians, step_pedestrian
 from .rig import BEV_CLASSES, CAMERA_NAMES, DEFAULT_RIG, BevSpec
 from .vehicle import FORWARD, REVERSE, VehicleParams, VehicleState, step_vehicle, wrap_angle
@@ -89,6 +89,8 @@ class ParkingEnv(gym.Env):
     None), ``collided_with``, ``elapsed_time`` (s), ``target_slot``, ``scenario``.
 
     ``reset(options=...)`` accepts ``target_slot`` (int) and ``start_pose`` ((x, y, yaw) of the ego centre).
+    Without ``start_pose`` the start is drawn ``start_distance`` metres from the slot centre, on the side
+    ``start_side`` (``any``, ``ahead``: the car drives towards the slot, ``behind``: it has driven past it).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -108,6 +110,7 @@ class ParkingEnv(gym.Env):
         slot_split: str = "all",
         occupancy: tuple[float, float] = (0.3, 0.9),
         start_distance: tuple[float, float] = (4.0, 10.0),
+        start_side: str = "any",
         timeout_s: float = 30.0,
         tolerance: SuccessTolerance | dict | None = None,
         physics_hz: int = 30,
@@ -142,7 +145,13 @@ class ParkingEnv(gym.Env):
         self.bev_spec = BevSpec(-bev_range, bev_range, -bev_range, bev_range, bev_resolution)
         self.max_pedestrians = max_pedestrians
         self.pedestrian_history = pedestrian_history
-        self.start_distance = tuple(start_distance)
+        lo, hi = (float(v) for v in start_distance)
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
+            raise ValueError(f"start_distance must be 0 <= low <= high (m), got {start_distance}.")
+        if start_side not in START_SIDES:
+            raise ValueError(f"Unknown start_side {start_side!r}; expected one of {START_SIDES}.")
+        self.start_distance = (lo, hi)
+        self.start_side = start_side
         self.timeout_s = timeout_s
         if isinstance(tolerance, dict):
             tolerance = SuccessTolerance(**tolerance)
@@ -220,7 +229,7 @@ class ParkingEnv(gym.Env):
         if "start_pose" in options:
             x, y, yaw = (float(v) for v in options["start_pose"])
         else:
-            x, y, yaw = sample_start(self.scene, rng, self.params, self.start_distance)
+            x, y, yaw = sample_start(self.scene, rng, self.params, self.start_distance, self.start_side)
         self.ego = VehicleState(x=x, y=y, yaw=yaw)
         self.pedestrians = spawn_pedestrians(self.scene, rng, self.max_pedestrians, (x, y))
         self.world = CollisionWorld(self.scene, self.params, self.max_pedestrians)

@@ -317,17 +317,31 @@ def make_scene(opts: LayoutOptions, rng: np.random.Generator, target_index: int 
     return Scene(opts.scenario, bounds, slots, target, boxes, lines, lw, aisles, crossings, alongs)
 
 
+START_SIDES = ("any", "ahead", "behind")
+"""Where the target slot may lie along the start heading: ``ahead`` (the car drives towards it), ``behind`` (the car
+has driven past it) or ``any`` (the world's own mixture)."""
+
+
 def sample_start(
     scene: Scene,
     rng: np.random.Generator,
     params: VehicleParams,
     distance_range: tuple[float, float] = (4.0, 10.0),
+    side: str = "any",
 ) -> tuple[float, float, float]:
     """Draw a lane-aligned start pose (x, y, yaw) on the aisle next to the target slot.
 
     The ego's centre lies ``distance_range`` metres from the slot centre; its heading is along the aisle, either
-    direction for the perpendicular lot and +x (traffic direction) on the street.
+    direction for the perpendicular lot and +x (traffic direction) on the street. On the lot the slot is ahead of
+    the car or behind it with equal odds, on the street ahead 30 % of the time.
+
+    ``side`` (``START_SIDES``) forces the slot ahead of or behind the car, a training-time option for oversampling
+    one kind of start. The same random numbers are drawn whatever ``side`` is (the parked cars, drawn before, are
+    the same for a seed); the lot keeps the drawn end of the aisle and turns the car where needed, the street keeps
+    the drawn distance and puts the car on the asked side of the slot.
     """
+    if side not in START_SIDES:
+        raise ValueError(f"Unknown start side {side!r}; expected one of {START_SIDES}.")
     target = scene.target
     # The aisle whose centre line is nearest to the slot's mouth.
     aisle = min(scene.aisle_axes, key=lambda a: abs(a[2] - target.y))
@@ -343,9 +357,15 @@ def sample_start(
             # Pull up beside or past the slot, as a driver does before reversing in.
             dx = dx if rng.random() < 0.7 else -dx
             yaw = 0.0
+            if side != "any":
+                dx = abs(dx) if side == "behind" else -abs(dx)
         else:
             dx = dx if rng.random() < 0.5 else -dx
             yaw = 0.0 if rng.random() < 0.5 else math.pi
+            if side != "any":
+                # Heading +x has the slot ahead when the car is short of it (dx < 0), heading -x when dx > 0.
+                towards = 0.0 if dx < 0 else math.pi
+                yaw = towards if side == "ahead" else math.pi - towards
         x = target.x + dx
         if x_min + margin <= x <= x_max - margin:
             return x, yc, yaw
