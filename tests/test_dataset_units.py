@@ -159,3 +159,23 @@ def test_bev_packing_roundtrips() -> None:
     assert np.array_equal(unpack_bev(packed), masks)
     with pytest.raises(ValueError, match="pack_bev"):
         pack_bev(np.zeros((9, 4, 4)))
+
+
+def test_card_names_the_start_options() -> None:
+    from parking_dataset.card import _making_text
+
+    expert = {"attempts": 2, "kept": 2, "kept_rate": 1.0, "success_rate": 1.0, "terminations": {}}
+    expert["rejection_reasons"] = {}
+
+    def text(settings: RecordSettings) -> str:
+        info = {
+            "settings": settings.to_dict(),
+            "settings_fingerprint": settings.fingerprint(),
+            "expert": expert,
+        }
+        return _making_text(info)
+
+    assert "start poses" not in text(RecordSettings(episodes=2))
+    line = text(RecordSettings(episodes=2, start_distance=(6.5, 8.5), start_side="ahead"))
+    assert "start poses: 6.5-8.5 m from the slot centre, the target slot ahead of the car" in line
+    assert "the car past the slot" in text(RecordSettings(episodes=2, start_side="behind"))
