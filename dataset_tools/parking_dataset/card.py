@@ -11,9 +11,10 @@ from lerobot.datasets.dataset_metadata import LeRobotDatasetMetadata
 from lerobot.datasets.utils import create_lerobot_dataset_card
 
 from gym_parking.action_bins import ActionBins
+from gym_parking.layout import START_DISTANCE
 
 from .metadata import DATASET_RELPATH, RIG_RELPATH
-from .settings import RETRY_SEED_STRIDE, START_DISTANCE
+from .settings import RETRY_SEED_STRIDE
 
 TAGS = ["parking", "autonomous-driving", "parkformer", "gym_parking", "pedestrians", "imitation-learning"]
 LICENSE = "apache-2.0"
@@ -132,7 +133,7 @@ def _making_text(info: dict[str, Any]) -> str:
     )
     lo, hi = settings.get("start_distance", START_DISTANCE)
     side = settings.get("start_side", "any")
-    if (lo, hi) != tuple(START_DISTANCE) or side != "any":
+    if (lo, hi) != START_DISTANCE or side != "any":
         where = {
             "any": "",
             "ahead": ", the target slot ahead of the car",

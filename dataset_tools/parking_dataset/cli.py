@@ -18,7 +18,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from gym_parking.layout import START_SIDES
+from gym_parking.layout import START_SIDES, check_start_options
 
 from .settings import DEFAULT_REPO_ID, PAPER_EPISODES, SCENARIOS, QualityFilter, RecordSettings
 
@@ -54,9 +54,10 @@ def _distance_range(text: str) -> tuple[float, float]:
         raise argparse.ArgumentTypeError(
             f"a distance range must be LOW,HIGH in metres, got {text!r}"
         ) from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
-        raise argparse.ArgumentTypeError(f"a distance range needs 0 <= LOW <= HIGH, got {text!r}")
-    return lo, hi
+    try:
+        return check_start_options((lo, hi), "any")
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
 
 
 def _scenarios(text: str) -> tuple[str, ...]:

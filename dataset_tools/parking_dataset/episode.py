@@ -72,7 +72,7 @@ def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
         max_pedestrians=settings.max_pedestrians,
         slot_split=settings.slot_split,
         layout_kwargs={"par_lane_end_prob": settings.lane_end_prob},
-        start_distance=tuple(settings.start_distance),
+        start_distance=settings.start_distance,
         start_side=settings.start_side,
     )
 

@@ -14,7 +14,7 @@ from importlib import metadata
 from typing import Any
 
 from gym_parking.features import IMAGE_SIZE, MAX_PEDESTRIANS
-from gym_parking.layout import START_SIDES
+from gym_parking.layout import START_DISTANCE, check_start_options
 
 DEFAULT_REPO_ID = "lerobot_parkformer/parking_expert"
 SCENARIOS: tuple[str, ...] = ("perpendicular", "parallel")
@@ -30,8 +30,6 @@ FORMAT_VERSION = 1
 """Version of the layout of our extra metadata files (meta/parking_*.json)."""
 
 
-START_DISTANCE: tuple[float, float] = (4.0, 10.0)
-"""The world's start band (``ParkingEnv.start_distance``'s default), m."""
 _LATER_FIELDS: dict[str, Any] = {
     "lane_end_prob": 0.0,
     "start_distance": list(START_DISTANCE),
@@ -148,11 +146,7 @@ class RecordSettings:
             raise ValueError("driver='dagger' and dagger_policy (the checkpoint that drives) go together")
         if not (0.0 <= self.lane_end_prob <= 1.0):
             raise ValueError(f"lane_end_prob must be in [0, 1], got {self.lane_end_prob}")
-        lo, hi = self.start_distance
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
-            raise ValueError(f"start_distance must be 0 <= low <= high (m), got {self.start_distance}")
-        if self.start_side not in START_SIDES:
-            raise ValueError(f"start_side must be one of {START_SIDES}, got {self.start_side!r}")
+        check_start_options(self.start_distance, self.start_side)
         if not (0.0 <= self.dagger_expert_share <= 1.0):
             raise ValueError(f"dagger_expert_share must be in [0, 1], got {self.dagger_expert_share}")
         if self.dagger_stall_takeover_s is not None and (

@@ -11,7 +11,15 @@ import numpy as np
 from gymnasium import spaces
 
 from .features import MAX_PEDESTRIANS, PED_FEATURES, PED_HISTORY
-from .layout import START_SIDES, LayoutOptions, Scene, make_scene, sample_start, split_slots
+from .layout import (
+    START_DISTANCE,
+    LayoutOptions,
+    Scene,
+    check_start_options,
+    make_scene,
+    sample_start,
+    split_slots,
+)
 from .pedestrians import PedestrianTracker, spawn_pedestrians, step_pedestrian
 from .rig import BEV_CLASSES, CAMERA_NAMES, DEFAULT_RIG, BevSpec
 from .vehicle import FORWARD, REVERSE, VehicleParams, VehicleState, step_vehicle, wrap_angle
@@ -109,7 +117,7 @@ class ParkingEnv(gym.Env):
         pedestrian_history: int = PED_HISTORY,
         slot_split: str = "all",
         occupancy: tuple[float, float] = (0.3, 0.9),
-        start_distance: tuple[float, float] = (4.0, 10.0),
+        start_distance: tuple[float, float] = START_DISTANCE,
         start_side: str = "any",
         timeout_s: float = 30.0,
         tolerance: SuccessTolerance | dict | None = None,
@@ -145,12 +153,7 @@ class ParkingEnv(gym.Env):
         self.bev_spec = BevSpec(-bev_range, bev_range, -bev_range, bev_range, bev_resolution)
         self.max_pedestrians = max_pedestrians
         self.pedestrian_history = pedestrian_history
-        lo, hi = (float(v) for v in start_distance)
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
-            raise ValueError(f"start_distance must be 0 <= low <= high (m), got {start_distance}.")
-        if start_side not in START_SIDES:
-            raise ValueError(f"Unknown start_side {start_side!r}; expected one of {START_SIDES}.")
-        self.start_distance = (lo, hi)
+        self.start_distance = check_start_options(start_distance, start_side)
         self.start_side = start_side
         self.timeout_s = timeout_s
         if isinstance(tolerance, dict):

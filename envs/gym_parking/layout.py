@@ -320,13 +320,29 @@ def make_scene(opts: LayoutOptions, rng: np.random.Generator, target_index: int 
 START_SIDES = ("any", "ahead", "behind")
 """Where the target slot may lie along the start heading: ``ahead`` (the car drives towards it), ``behind`` (the car
 has driven past it) or ``any`` (the world's own mixture)."""
+START_DISTANCE: tuple[float, float] = (4.0, 10.0)
+"""The world's band of start distances to the slot centre, m."""
+
+
+def check_start_options(distance_range: tuple[float, float], side: str) -> tuple[float, float]:
+    """Validate the start options (``ParkingEnv``'s ``start_distance`` and ``start_side``, the recorder's settings).
+
+    Returns:
+        The distance range as a (low, high) tuple of floats.
+    """
+    lo, hi = (float(v) for v in distance_range)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
+        raise ValueError(f"start_distance must be 0 <= low <= high (m), got {distance_range}")
+    if side not in START_SIDES:
+        raise ValueError(f"start_side must be one of {START_SIDES}, got {side!r}")
+    return lo, hi
 
 
 def sample_start(
     scene: Scene,
     rng: np.random.Generator,
     params: VehicleParams,
-    distance_range: tuple[float, float] = (4.0, 10.0),
+    distance_range: tuple[float, float] = START_DISTANCE,
     side: str = "any",
 ) -> tuple[float, float, float]:
     """Draw a lane-aligned start pose (x, y, yaw) on the aisle next to the target slot.
