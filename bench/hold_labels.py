@@ -10,6 +10,10 @@ and splits the holds by kind, read from the frames alone:
 - other: every other standing hold (pedestrian waits, and the expert's old two-step gear changes, whose first step
   still asks for the old gear), with the distance to the nearest pedestrian.
 
+It also counts the moving frames whose label asks for the other gear than the engaged one (and those of them with
+a throttle): the car cannot shift while it moves, so these labels drive it on in its gear. The expert alone gives
+none; DAgger sets recorded before session 18 have them (``docs/expert.md``).
+
     HF_HUB_OFFLINE=1 HF_LEROBOT_HOME=/tmp/lerobot_home python bench/hold_labels.py lerobot_parkformer/parking_expert_bev
 
 Prints a summary and writes JSON with ``--output``.
@@ -75,6 +79,9 @@ def hold_label_stats(
         }
 
     lengths_a = (lasts - firsts + 1)[~is_final]  # streaks outside the final standstill, frames
+    # A gear engages only at a standstill, so a label asking for the other gear while the car moves is executed
+    # as a throttle (or brake) in the gear it is in; the expert driving alone never gives one (docs/expert.md).
+    moving_other_gear = ~standing & gear_change
     return {
         "frames": int(n),
         "episodes": int(len(np.unique(episode))),
@@ -86,6 +93,8 @@ def hold_label_stats(
         "hold_other": int(other.sum()),
         "hold_other_pedestrians": near(other),
         "go_pedestrians": near(standing & ~hold),
+        "moving_other_gear": int(moving_other_gear.sum()),
+        "moving_other_gear_throttle": int((moving_other_gear & ~hold).sum()),
         "streaks_outside_final": int(len(lengths_a)),
         "streak_length_counts_1_2_3to9_10plus": [
             int((lengths_a == 1).sum()),

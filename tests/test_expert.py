@@ -14,7 +14,7 @@ from gym_parking.action_bins import DEFAULT_ACTION_BINS
 from gym_parking.expert import ParkingExpert, run_expert_episodes, summarize
 from gym_parking.expert.cli import main as cli_main
 from gym_parking.expert.controller import PedestrianGuard, gear_segments, speed_profile
-from gym_parking.expert.expert import ego_pose_from_obs
+from gym_parking.expert.expert import ego_pose_from_obs, wrong_gear_to_brake
 from gym_parking.expert.geometry import (
     ClearanceMap,
     Primitive,
@@ -472,3 +472,55 @@ def test_a_failed_replan_brakes_instead_of_crashing(monkeypatch) -> None:
     assert action[0] == -1.0
     assert expert.act(obs)[0] == -1.0  # and keeps holding
     env.close()
+
+
+def test_wrong_gear_to_brake_only_touches_a_gear_change_asked_for_while_moving() -> None:
+    p = VehicleParams()
+    moving, standing = 1.0, 0.5 * p.standstill_speed
+    # Moving forward in forward gear, the label wants reverse with throttle: a full brake in forward gear.
+    assert wrong_gear_to_brake(0.6, 0.3, True, 0, moving, p) == (-1.0, 0.3, 0.0)
+    # Rolling backwards in reverse gear, the label wants forward: a full brake in reverse gear.
+    assert wrong_gear_to_brake(0.6, -2.0, False, 1, -moving, p) == (-1.0, -1.0, 1.0)
+    # At a standstill the gear engages this step: shift and go is kept.
+    assert wrong_gear_to_brake(0.6, 0.3, True, 0, standing, p) == (0.6, 0.3, 1.0)
+    # In the engaged gear nothing changes, moving or not.
+    assert wrong_gear_to_brake(0.4, 0.1, False, 0, moving, p) == (0.4, 0.1, 0.0)
+    assert wrong_gear_to_brake(0.4, 0.1, True, 1, -moving, p) == (0.4, 0.1, 1.0)
+
+
+@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
+def test_expert_label_brakes_when_a_driver_drives_on_past_its_gear_change(scenario: str) -> None:
+    """A DAgger policy that keeps driving where the expert shifts: the expert's labels on the frames that follow
+    ask for a full brake in the engaged gear, never for a throttle in a gear that cannot engage while moving."""
+    env = _env(scenario, max_pedestrians=0)
+    obs, _ = env.reset(seed=3)
+    expert = ParkingExpert(snap=True)
+    expert.reset(env)
+    p = VehicleParams()
+    override = 0
+    checked = 0
+    for _ in range(400):
+        label = expert.act(obs)
+        speed, gear = float(obs["agent_pos"][0]), int(round(float(obs["agent_pos"][3])))
+        if abs(speed) >= p.standstill_speed and (label[2] > 0.5) != (gear == 1):
+            raise AssertionError(f"label {label} asks for the other gear at speed {speed:.2f} m/s")
+        if (
+            override == 0
+            and checked == 0
+            and abs(speed) < p.standstill_speed
+            and (label[2] > 0.5) != (gear == 1)
+        ):
+            override = 8  # the expert shifts here: drive on in the engaged gear for 8 steps instead
+        if override > 0:
+            if abs(speed) >= p.standstill_speed:
+                assert label[0] == -1.0 and label[2] == float(gear == 1), (label, speed, gear)
+                checked += 1
+            action = np.array([0.5, label[1], float(gear == 1)], dtype=np.float32)
+            override -= 1
+        else:
+            action = label
+        obs, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
+    assert checked > 0, "the episode never reached a gear change to drive on past"

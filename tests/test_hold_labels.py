@@ -54,6 +54,7 @@ def test_hold_label_stats_splits_the_standing_holds() -> None:
     assert s["hold_other"] == 3
     assert s["hold_other_pedestrians"]["pedestrian_within_4m"] == pytest.approx(2 / 3)
     assert s["go_pedestrians"]["no_pedestrian"] == pytest.approx(2 / 3)
+    assert s["moving_other_gear"] == 0 and s["moving_other_gear_throttle"] == 0
     # Streaks outside the final standstill: [old-gear hold, gear change] and the two walker frames.
     assert s["streaks_outside_final"] == 2
     assert s["streak_length_counts_1_2_3to9_10plus"] == [0, 2, 0, 0]
@@ -63,3 +64,16 @@ def test_hold_label_stats_rejects_frames_that_disagree() -> None:
     actions, state, peds, ep = _frames([(0, 0.0, 0, -1.0, 0, np.inf)] * 3)
     with pytest.raises(ValueError, match="frames disagree"):
         hold_labels.hold_label_stats(actions[:2], state, peds, ep)
+
+
+def test_hold_label_stats_counts_gear_changes_asked_for_while_moving() -> None:
+    inf = np.inf
+    rows = [
+        (0, 1.0, 0, 0.5, 1, inf),  # moving forward, label: reverse with throttle
+        (0, 0.8, 0, -1.0, 1, inf),  # moving forward, label: brake in reverse
+        (0, 0.0, 0, 0.5, 1, inf),  # standing: the shift engages, not counted
+        (0, -0.5, 1, 0.4, 1, inf),  # moving in the engaged gear
+    ]
+    s = hold_labels.hold_label_stats(*_frames(rows))
+    assert s["moving_other_gear"] == 2
+    assert s["moving_other_gear_throttle"] == 1

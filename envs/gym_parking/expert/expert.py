@@ -99,6 +99,25 @@ def ego_pose_from_obs(
     return slot_x - (c * gx - s * gy), slot_y - (s * gx + c * gy), yaw
 
 
+def wrong_gear_to_brake(
+    pedal: float, steer: float, reverse: bool, gear: int, speed: float, params: VehicleParams
+) -> tuple[float, float, float]:
+    """The expert's action [throttle_brake, steer, reverse] with a gear change asked for while the car still moves
+    turned into a full brake in the engaged gear.
+
+    The vehicle engages a requested gear only at a standstill (``vehicle.step_vehicle``); until then a throttle
+    drives the car on in the gear it is in, the opposite of what the tracker meant. The expert driving on its own
+    never asks for that (it brakes to a stop at each cusp and shifts there), but when a DAgger policy drives on
+    past a cusp, the tracker is already on the next segment and would label the frames "other gear, throttle";
+    a policy that learns them accelerates the wrong way. Braking first, then shifting at the stop, is the expert's
+    own pattern.
+    """
+    steer = float(np.clip(steer, -1.0, 1.0))
+    if bool(reverse) != (gear == 1) and abs(speed) >= params.standstill_speed:
+        return -1.0, steer, float(gear == 1)
+    return float(pedal), steer, 1.0 if reverse else 0.0
+
+
 class ParkingExpert:
     """Scripted driver for ``ParkingEnv``: Reeds-Shepp / hybrid A* planning, path tracking, pedestrian yielding.
 
@@ -245,9 +264,7 @@ class ParkingExpert:
                 if pedal > -1.0 or abs(speed) >= p.standstill_speed:
                     self.holds += 1
                 pedal = -1.0
-        return np.array(
-            [pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0], dtype=np.float32
-        )
+        return np.array(wrong_gear_to_brake(pedal, out.steer, out.reverse, gear, speed, p), dtype=np.float32)
 
     def _swept(self, rear: tuple[float, float, float], speed: float) -> tuple[np.ndarray, np.ndarray]:
         """Rear-axle poses the car occupies now and along its path ahead, with the forecast times it gets there."""
