@@ -488,13 +488,17 @@ def test_wrong_gear_to_brake_only_touches_a_gear_change_asked_for_while_moving()
     assert wrong_gear_to_brake(0.4, 0.1, True, 1, -moving, p) == (0.4, 0.1, 1.0)
 
 
-@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
-def test_expert_label_brakes_when_a_driver_drives_on_past_its_gear_change(scenario: str) -> None:
-    """A DAgger policy that keeps driving where the expert shifts: the expert's labels on the frames that follow
-    ask for a full brake in the engaged gear, never for a throttle in a gear that cannot engage while moving."""
+def _drive_on_past_the_first_gear_change(scenario: str, brake_before_shift: bool) -> int:
+    """A DAgger-like driver that keeps driving where the expert shifts (8 steps of throttle in the engaged gear),
+    then follows the expert. Asserts the labels never ask for the other gear at speed and that those 8 steps are
+    labelled a full brake in the engaged gear; returns how many moving frames were checked."""
+    from dataclasses import replace
+
+    from gym_parking.expert.expert import ExpertConfig
+
     env = _env(scenario, max_pedestrians=0)
     obs, _ = env.reset(seed=3)
-    expert = ParkingExpert(snap=True)
+    expert = ParkingExpert(replace(ExpertConfig(), brake_before_shift=brake_before_shift), snap=True)
     expert.reset(env)
     p = VehicleParams()
     override = 0
@@ -523,4 +527,14 @@ def test_expert_label_brakes_when_a_driver_drives_on_past_its_gear_change(scenar
         if terminated or truncated:
             break
     env.close()
-    assert checked > 0, "the episode never reached a gear change to drive on past"
+    return checked
+
+
+@pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
+def test_expert_label_brakes_when_a_driver_drives_on_past_its_gear_change(scenario: str) -> None:
+    """The expert's labels on the frames after a gear change a policy drove on past ask for a full brake in the
+    engaged gear, never for a throttle in a gear that cannot engage while moving; with ``brake_before_shift``
+    off (the labels before session 18) they do."""
+    assert _drive_on_past_the_first_gear_change(scenario, True) > 0, "no gear change to drive on past"
+    with pytest.raises(AssertionError, match="other gear"):
+        _drive_on_past_the_first_gear_change(scenario, False)

@@ -87,6 +87,10 @@ class ExpertConfig:
     correct_heading_deg: float = 0.35
     """... or the heading is off by more than this, deg."""
     max_replans: int = 4
+    brake_before_shift: bool = True
+    """A gear change asked for while the car still moves becomes a full brake in the engaged gear
+    (:func:`wrong_gear_to_brake`). The expert alone never asks for one, so this only changes labels of states a
+    DAgger policy drove to; False gives the labels of DAgger sets recorded before session 18."""
 
 
 def ego_pose_from_obs(
@@ -264,7 +268,13 @@ class ParkingExpert:
                 if pedal > -1.0 or abs(speed) >= p.standstill_speed:
                     self.holds += 1
                 pedal = -1.0
-        return np.array(wrong_gear_to_brake(pedal, out.steer, out.reverse, gear, speed, p), dtype=np.float32)
+        if self.config.brake_before_shift:
+            return np.array(
+                wrong_gear_to_brake(pedal, out.steer, out.reverse, gear, speed, p), dtype=np.float32
+            )
+        return np.array(
+            [pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0], dtype=np.float32
+        )
 
     def _swept(self, rear: tuple[float, float, float], speed: float) -> tuple[np.ndarray, np.ndarray]:
         """Rear-axle poses the car occupies now and along its path ahead, with the forecast times it gets there."""
