@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from gym_parking.features import ACTION, OBS_STATE, STATE_NAMES
-from gym_parking.vehicle import VehicleParams
+from gym_parking.vehicle import VehicleParams, gear_change_pending
 
 # (scenario, recorder options, first seed): the lot as session 16's slot-ahead round, the street as session 18's.
 ROUNDS: tuple[tuple[str, dict[str, Any], int], ...] = (
@@ -39,10 +39,13 @@ ROUNDS: tuple[tuple[str, dict[str, Any], int], ...] = (
 def moving_other_gear_throttle(actions: np.ndarray, state: np.ndarray) -> int:
     """Frames of one episode whose label asks for a throttle in the other gear than the engaged one while the car
     moves. actions (N, 3) [throttle_brake, steer, reverse], state (N, 4) (``STATE_NAMES``)."""
-    speed = state[:, STATE_NAMES.index("speed")]
-    engaged_reverse = state[:, STATE_NAMES.index("gear")] > 0.5
-    moving = np.abs(speed) >= VehicleParams().standstill_speed
-    return int((moving & ((actions[:, 2] > 0.5) != engaged_reverse) & (actions[:, 0] > 0.0)).sum())
+    pending = gear_change_pending(
+        actions[:, 2],
+        state[:, STATE_NAMES.index("gear")],
+        state[:, STATE_NAMES.index("speed")],
+        VehicleParams(),
+    )
+    return int((pending & (actions[:, 0] > 0.0)).sum())
 
 
 def probe(checkpoint: str, episodes: int, share: float, old_labels: bool) -> dict[str, Any]:

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from gym_parking.features import ACTION, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURE_NAMES, STATE_NAMES
-from gym_parking.vehicle import VehicleParams
+from gym_parking.vehicle import VehicleParams, gear_change_pending
 
 STANDING_SPEED = VehicleParams().standstill_speed
 
@@ -81,7 +81,7 @@ def hold_label_stats(
     lengths_a = (lasts - firsts + 1)[~is_final]  # streaks outside the final standstill, frames
     # A gear engages only at a standstill, so a label asking for the other gear while the car moves is executed
     # as a throttle (or brake) in the gear it is in; the expert driving alone never gives one (docs/expert.md).
-    moving_other_gear = ~standing & gear_change
+    moving_other_gear = gear_change_pending(actions[:, 2], gear, speed, VehicleParams())
     return {
         "frames": int(n),
         "episodes": int(len(np.unique(episode))),

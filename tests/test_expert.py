@@ -478,14 +478,14 @@ def test_wrong_gear_to_brake_only_touches_a_gear_change_asked_for_while_moving()
     p = VehicleParams()
     moving, standing = 1.0, 0.5 * p.standstill_speed
     # Moving forward in forward gear, the label wants reverse with throttle: a full brake in forward gear.
-    assert wrong_gear_to_brake(0.6, 0.3, True, 0, moving, p) == (-1.0, 0.3, 0.0)
+    assert wrong_gear_to_brake((0.6, 0.3, 1.0), 0, moving, p) == (-1.0, 0.3, 0.0)
     # Rolling backwards in reverse gear, the label wants forward: a full brake in reverse gear.
-    assert wrong_gear_to_brake(0.6, -2.0, False, 1, -moving, p) == (-1.0, -1.0, 1.0)
+    assert wrong_gear_to_brake((0.6, -1.0, 0.0), 1, -moving, p) == (-1.0, -1.0, 1.0)
     # At a standstill the gear engages this step: shift and go is kept.
-    assert wrong_gear_to_brake(0.6, 0.3, True, 0, standing, p) == (0.6, 0.3, 1.0)
+    assert wrong_gear_to_brake((0.6, 0.3, 1.0), 0, standing, p) == (0.6, 0.3, 1.0)
     # In the engaged gear nothing changes, moving or not.
-    assert wrong_gear_to_brake(0.4, 0.1, False, 0, moving, p) == (0.4, 0.1, 0.0)
-    assert wrong_gear_to_brake(0.4, 0.1, True, 1, -moving, p) == (0.4, 0.1, 1.0)
+    assert wrong_gear_to_brake((0.4, 0.1, 0.0), 0, moving, p) == (0.4, 0.1, 0.0)
+    assert wrong_gear_to_brake((0.4, 0.1, 1.0), 1, -moving, p) == (0.4, 0.1, 1.0)
 
 
 def _drive_on_past_the_first_gear_change(scenario: str, brake_before_shift: bool) -> int:

@@ -104,6 +104,20 @@ def longitudinal_accel(speed: float, gear: int, throttle_brake: float, params: V
     return -math.copysign(decel, speed)
 
 
+def gear_change_pending(
+    requested_reverse: bool | np.ndarray,
+    gear: int | np.ndarray,
+    speed: float | np.ndarray,
+    params: VehicleParams,
+) -> bool | np.ndarray:
+    """Whether a requested gear (reverse flag) differs from the engaged ``gear`` while the car still moves, so that
+    :func:`step_vehicle` cannot engage it yet and a throttle acts in the engaged gear. Scalars or arrays."""
+    other = np.asarray(requested_reverse, dtype=float) > 0.5
+    engaged = np.asarray(gear, dtype=float) > 0.5
+    pending = (other != engaged) & (np.abs(np.asarray(speed, dtype=float)) >= params.standstill_speed)
+    return bool(pending) if pending.ndim == 0 else pending
+
+
 def step_vehicle(
     state: VehicleState,
     throttle_brake: float,

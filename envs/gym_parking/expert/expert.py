@@ -25,7 +25,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..env import ParkingEnv, slot_errors
-from ..vehicle import VehicleParams, wrap_angle
+from ..vehicle import VehicleParams, gear_change_pending, wrap_angle
 from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig
 from .geometry import ClearanceMap, centre_to_rear
 from .planner import GoalSpec, Planner, PlannerConfig, PlanResult
@@ -104,7 +104,7 @@ def ego_pose_from_obs(
 
 
 def wrong_gear_to_brake(
-    pedal: float, steer: float, reverse: bool, gear: int, speed: float, params: VehicleParams
+    action: tuple[float, float, float], gear: int, speed: float, params: VehicleParams
 ) -> tuple[float, float, float]:
     """The expert's action [throttle_brake, steer, reverse] with a gear change asked for while the car still moves
     turned into a full brake in the engaged gear.
@@ -116,10 +116,9 @@ def wrong_gear_to_brake(
     a policy that learns them accelerates the wrong way. Braking first, then shifting at the stop, is the expert's
     own pattern.
     """
-    steer = float(np.clip(steer, -1.0, 1.0))
-    if bool(reverse) != (gear == 1) and abs(speed) >= params.standstill_speed:
-        return -1.0, steer, float(gear == 1)
-    return float(pedal), steer, 1.0 if reverse else 0.0
+    if gear_change_pending(action[2], gear, speed, params):
+        return -1.0, action[1], float(gear == 1)
+    return action
 
 
 class ParkingExpert:
@@ -268,13 +267,10 @@ class ParkingExpert:
                 if pedal > -1.0 or abs(speed) >= p.standstill_speed:
                     self.holds += 1
                 pedal = -1.0
+        action = (pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0)
         if self.config.brake_before_shift:
-            return np.array(
-                wrong_gear_to_brake(pedal, out.steer, out.reverse, gear, speed, p), dtype=np.float32
-            )
-        return np.array(
-            [pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0], dtype=np.float32
-        )
+            action = wrong_gear_to_brake(action, gear, speed, p)
+        return np.array(action, dtype=np.float32)
 
     def _swept(self, rear: tuple[float, float, float], speed: float) -> tuple[np.ndarray, np.ndarray]:
         """Rear-axle poses the car occupies now and along its path ahead, with the forecast times it gets there."""
