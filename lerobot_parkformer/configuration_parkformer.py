@@ -182,6 +182,16 @@ class ParkformerConfig(PreTrainedConfig):
     normalized in the batch). 1 = off."""
     standstill_speed: float = 0.05
     """Speed (m/s) below which the ego counts as standing for ``go_loss_weight``."""
+    steer_change_loss_weight: float = 1.0
+    """Weight of the control loss on steering keyframes: samples whose first target steer command differs from
+    the road wheel's current angle (``observation.state`` entry 2, as a fraction of full lock) by more than
+    ``steer_change_threshold``. Copying the current wheel angle predicts the steer command on most frames, so a
+    cloned policy follows the expert's steer changes late (median 3 steps) and on the street keeps the lock into a
+    parked car where the expert counter-steers (``docs/benchmark.md``, sessions 12 and 20); the keyframes are the
+    frames where that shortcut is wrong (about 15 % of the frames at 0.25), the idea of keyframe-focused imitation
+    (Wen et al., 2021). Needs the dataset's ``observation.state`` statistics, as ``go_loss_weight``. 1 = off."""
+    steer_change_threshold: float = 0.25
+    """Steer distance (fraction of full lock, in (0, 2]) above which a sample is a steering keyframe."""
     start_loss_weight: float = 1.0
     """Weight of the control loss on an episode's first ``start_loss_seconds`` (the batch's ``timestamp``): the
     moments the expert chooses its manoeuvre (on the street: turn in at once, or first swing out or back up
@@ -257,6 +267,7 @@ class ParkformerConfig(PreTrainedConfig):
             "near_pedestrian_loss_weight",
             "go_loss_weight",
             "start_loss_weight",
+            "steer_change_loss_weight",
         ):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
@@ -279,6 +290,8 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(f"start_loss_seconds must be > 0, got {self.start_loss_seconds}")
         if self.standstill_speed <= 0:
             raise ValueError(f"standstill_speed must be > 0, got {self.standstill_speed}")
+        if not 0 < self.steer_change_threshold <= 2:
+            raise ValueError(f"steer_change_threshold must be in (0, 2], got {self.steer_change_threshold}")
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:

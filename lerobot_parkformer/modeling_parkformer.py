@@ -39,7 +39,9 @@ from gym_parking.features import (
     OBS_PEDESTRIANS_FUTURE,
     OBS_STATE,
     PED_FEATURES,
+    STATE_NAMES,
 )
+from gym_parking.vehicle import VehicleParams
 
 from .configuration_parkformer import ParkformerConfig
 from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
@@ -55,6 +57,11 @@ from .pedestrian import PedestrianPredictor, trajectory_loss
 from .tokenizer import ControlTokenizer
 
 logger = logging.getLogger(__name__)
+
+STEER_STATE_INDEX = STATE_NAMES.index("steer_angle")
+"""Entry of ``observation.state`` holding the road wheel's angle (rad), read by ``steer_change_loss_weight``."""
+MAX_STEER_RAD = VehicleParams().max_steer
+"""Full lock (rad): a steer command of 1 turns the wheel to this angle (``gym_parking.vehicle``)."""
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -571,10 +578,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         # The raw speed's mean and std, to tell standing samples for go_loss_weight (the batch's state is
         # normalized); lerobot-train passes the dataset's stats, except when it resumes a run.
         self._speed_stats: tuple[float, float] | None = None
+        self._steer_stats: tuple[float, float] | None = None  # the same for the wheel angle (rad)
         state_stats = (dataset_stats or {}).get(OBS_STATE)
         if state_stats is not None and "mean" in state_stats and "std" in state_stats:
-            mean, std = (float(torch.as_tensor(state_stats[k]).flatten()[0]) for k in ("mean", "std"))
-            self._speed_stats = (mean, std)
+            mean, std = (torch.as_tensor(state_stats[k]).flatten().double() for k in ("mean", "std"))
+            self._speed_stats = (float(mean[0]), float(std[0]))
+            if mean.numel() > STEER_STATE_INDEX:
+                self._steer_stats = (float(mean[STEER_STATE_INDEX]), float(std[STEER_STATE_INDEX]))
         self.model = ParkformerModel(config)
         self.reset()
 
@@ -730,6 +740,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             and cfg.near_pedestrian_loss_weight == 1.0
             and cfg.go_loss_weight == 1.0
             and cfg.start_loss_weight == 1.0
+            and cfg.steer_change_loss_weight == 1.0
         ):
             return weight
         brake = actions[..., 0] <= float(self.model.tokenizer.axis_values(0).min()) + 1e-6  # (B, T+1)
@@ -761,6 +772,19 @@ class ParkformerPolicy(PreTrainedPolicy):
             speed = batch[OBS_STATE][:, 0].float() * std + mean  # undo MEAN_STD normalization, m/s
             pull_away = (speed.abs() < cfg.standstill_speed) & ~brake[:, 0]
             weight = torch.where(pull_away, weight * cfg.go_loss_weight, weight)
+        if cfg.steer_change_loss_weight != 1.0:
+            if self._steer_stats is None:
+                raise ValueError(
+                    "steer_change_loss_weight needs the dataset's observation.state statistics to read the wheel "
+                    "angle (the batch's state is normalized); build the policy with dataset_stats (lerobot-train "
+                    "does, except on --resume: restart the run instead)"
+                )
+            mean, std = self._steer_stats
+            wheel = (
+                batch[OBS_STATE][:, STEER_STATE_INDEX].float() * std + mean
+            ) / MAX_STEER_RAD  # full lock = 1
+            keyframe = (actions[:, 0, 1] - wheel).abs() > cfg.steer_change_threshold
+            weight = torch.where(keyframe, weight * cfg.steer_change_loss_weight, weight)
         if cfg.start_loss_weight != 1.0:
             if "timestamp" not in batch:
                 raise ValueError(

@@ -337,6 +337,38 @@ def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
         blind.forward(batch)
 
 
+def test_steer_change_loss_weight_reweights_samples_where_the_command_leaves_the_wheel_angle():
+    from lerobot_parkformer.modeling_parkformer import MAX_STEER_RAD, STEER_STATE_INDEX
+
+    torch.manual_seed(0)
+    stats = {
+        OBS_STATE: {"mean": torch.tensor([0.5, 0.0, 0.1, 0.5]), "std": torch.tensor([2.0, 1.0, 0.3, 0.5])}
+    }
+    policy = ParkformerPolicy(tiny_config(), dataset_stats=stats)
+    policy.eval()
+    batch = synthetic_batch(3, bins=policy.config.action_bins)
+    wheel = torch.tensor([0.0, 0.5, -1.0]) * MAX_STEER_RAD  # raw angles: straight, half lock, full right lock
+    batch[OBS_STATE][:, STEER_STATE_INDEX] = (wheel - 0.1) / 0.3
+    batch[ACTION][:, 0, 1] = torch.tensor([0.0, 1.0, -0.81])  # 0, 0.5 and 0.19 of full lock away
+    per_sample = _per_sample_ctrl_loss(policy, batch)
+    policy.config.steer_change_loss_weight = 3.0
+    _, info = policy.forward(batch)
+    # Only sample 1 asks the wheel to move by more than the threshold (0.25 of full lock).
+    expected = (per_sample[0] + 3.0 * per_sample[1] + per_sample[2]) / 5.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    policy.config.steer_change_threshold = 0.1  # now sample 2 is a keyframe too
+    _, info = policy.forward(batch)
+    expected = (per_sample[0] + 3.0 * per_sample[1] + 3.0 * per_sample[2]) / 7.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    blind = ParkformerPolicy(tiny_config(steer_change_loss_weight=3.0))
+    with pytest.raises(ValueError, match="steer_change_loss_weight needs the dataset's observation.state"):
+        blind.forward(batch)
+    with pytest.raises(ValueError, match="steer_change_threshold"):
+        tiny_config(steer_change_threshold=0.0)
+    with pytest.raises(ValueError, match="steer_change_loss_weight must be >= 0"):
+        tiny_config(steer_change_loss_weight=-1.0)
+
+
 def test_start_loss_weight_reweights_the_first_second_of_an_episode():
     torch.manual_seed(0)
     policy = _policy()
