@@ -27,6 +27,11 @@ def test_fisher_exact_matches_known_values() -> None:
     assert 0.08 < p < 0.10  # the session-14 street SR comparison quoted in docs/benchmark.md (p 0.09)
     # Degenerate margins: no successes at all.
     assert C.fisher_exact_two_sided(0, 5, 0, 7) == 1.0
+    # Pooled counts (two 384-run rows a side) once overflowed a float; the p stays symmetric and in (0, 1].
+    pooled = C.fisher_exact_two_sided(498, 768, 451, 768)
+    assert 0.0 < pooled < 0.05
+    assert pooled == pytest.approx(C.fisher_exact_two_sided(451, 768, 498, 768), rel=1e-12)
+    assert C.fisher_exact_two_sided(1500, 3000, 1500, 3000) == pytest.approx(1.0)
     with pytest.raises(ValueError, match="0 <= k <= n"):
         C.fisher_exact_two_sided(6, 5, 0, 5)
 

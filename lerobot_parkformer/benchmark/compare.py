@@ -47,9 +47,10 @@ def fisher_exact_two_sided(k1: int, n1: int, k2: int, n2: int) -> float:
 
     observed = weight(k1)
     lo, hi = max(0, hits - n2), min(hits, n1)
-    # Tables "no more likely" up to a relative 1e-7, as R does, so that exact ties are not lost to rounding.
-    tail = sum(w for w in (weight(x) for x in range(lo, hi + 1)) if w <= observed * (1 + 1e-7))
-    return min(1.0, tail / denom)
+    # Tables "no more likely" up to a relative 1e-7, as R does, so that exact ties are not lost to rounding. In
+    # integers throughout: the weights of pooled counts (several hundred runs a side) overflow a float.
+    tail = sum(w for w in (weight(x) for x in range(lo, hi + 1)) if w * 10**7 <= observed * (10**7 + 1))
+    return min(1.0, tail / denom)  # int / int is exact-then-rounded in Python, whatever the size
 
 
 def load_row(spec: str) -> tuple[str, dict]:
