@@ -575,16 +575,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         config.validate_features()
         if dataset_meta is not None and config.action_bins_from_dataset:
             self._read_dataset_bins(dataset_meta)
-        # The raw speed's mean and std, to tell standing samples for go_loss_weight (the batch's state is
-        # normalized); lerobot-train passes the dataset's stats, except when it resumes a run.
-        self._speed_stats: tuple[float, float] | None = None
-        self._steer_stats: tuple[float, float] | None = None  # the same for the wheel angle (rad)
+        # The raw state's mean and std (S,) each, to read raw speeds and wheel angles for the loss weights (the
+        # batch's state is normalized); lerobot-train passes the dataset's stats, except when it resumes a run.
+        self._state_stats: tuple[Tensor, Tensor] | None = None
         state_stats = (dataset_stats or {}).get(OBS_STATE)
         if state_stats is not None and "mean" in state_stats and "std" in state_stats:
-            mean, std = (torch.as_tensor(state_stats[k]).flatten().double() for k in ("mean", "std"))
-            self._speed_stats = (float(mean[0]), float(std[0]))
-            if mean.numel() > STEER_STATE_INDEX:
-                self._steer_stats = (float(mean[STEER_STATE_INDEX]), float(std[STEER_STATE_INDEX]))
+            mean, std = (torch.as_tensor(state_stats[k]).flatten().float() for k in ("mean", "std"))
+            self._state_stats = (mean, std)
         self.model = ParkformerModel(config)
         self.reset()
 
@@ -725,6 +722,17 @@ class ParkformerPolicy(PreTrainedPolicy):
         }
 
     # --- training ----------------------------------------------------------------------------------------
+    def _raw_state_entry(self, batch: dict[str, Tensor], index: int, needed_by: str) -> Tensor:
+        """(B,) entry ``index`` of the batch's ``observation.state`` with the MEAN_STD normalization undone."""
+        if self._state_stats is None or self._state_stats[0].numel() <= index:
+            raise ValueError(
+                f"{needed_by} needs the dataset's observation.state statistics to read raw state entry {index} "
+                "(the batch's state is normalized); build the policy with dataset_stats (lerobot-train does, "
+                "except on --resume: restart the run instead)"
+            )
+        mean, std = (t[index].to(batch[OBS_STATE].device) for t in self._state_stats)
+        return batch[OBS_STATE][:, index].float() * std + mean
+
     def _sample_weights(self, batch: dict[str, Tensor], actions: Tensor) -> Tensor:
         """Per-sample weight (B,) of the control loss: the product of ``hold_loss_weight``,
         ``near_pedestrian_loss_weight``, ``yield_loss_weight``, ``go_loss_weight`` and ``start_loss_weight`` where
@@ -762,27 +770,13 @@ class ParkformerPolicy(PreTrainedPolicy):
             # the expert brakes).
             weight = torch.where(close & brake[:, 0], weight * cfg.yield_loss_weight, weight)
         if cfg.go_loss_weight != 1.0:
-            if self._speed_stats is None:
-                raise ValueError(
-                    "go_loss_weight needs the dataset's observation.state statistics to tell standing samples "
-                    "(the batch's speed is normalized); build the policy with dataset_stats (lerobot-train does, "
-                    "except on --resume: restart the run instead)"
-                )
-            mean, std = self._speed_stats
-            speed = batch[OBS_STATE][:, 0].float() * std + mean  # undo MEAN_STD normalization, m/s
+            speed = self._raw_state_entry(batch, 0, "go_loss_weight")  # m/s
             pull_away = (speed.abs() < cfg.standstill_speed) & ~brake[:, 0]
             weight = torch.where(pull_away, weight * cfg.go_loss_weight, weight)
         if cfg.steer_change_loss_weight != 1.0:
-            if self._steer_stats is None:
-                raise ValueError(
-                    "steer_change_loss_weight needs the dataset's observation.state statistics to read the wheel "
-                    "angle (the batch's state is normalized); build the policy with dataset_stats (lerobot-train "
-                    "does, except on --resume: restart the run instead)"
-                )
-            mean, std = self._steer_stats
             wheel = (
-                batch[OBS_STATE][:, STEER_STATE_INDEX].float() * std + mean
-            ) / MAX_STEER_RAD  # full lock = 1
+                self._raw_state_entry(batch, STEER_STATE_INDEX, "steer_change_loss_weight") / MAX_STEER_RAD
+            )
             keyframe = (actions[:, 0, 1] - wheel).abs() > cfg.steer_change_threshold
             weight = torch.where(keyframe, weight * cfg.steer_change_loss_weight, weight)
         if cfg.start_loss_weight != 1.0:

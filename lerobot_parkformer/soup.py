@@ -131,7 +131,7 @@ def soup_state_dict(
     w = w / w.sum()
     keys = list(state_dicts[0])
     for i, sd in enumerate(state_dicts[1:], start=1):
-        if list(sd) != keys and set(sd) != set(keys):
+        if set(sd) != set(keys):
             raise ValueError(f"soup member {i} has other parameter names than member 0")
         for k in keys:
             if sd[k].shape != state_dicts[0][k].shape:

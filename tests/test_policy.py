@@ -313,13 +313,15 @@ def test_yield_loss_weight_reweights_braking_near_pedestrians():
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
 
 
-def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
+def _policy_with_state_stats(mean: list[float], std: list[float]) -> ParkformerPolicy:
+    """A tiny policy in eval mode, built with ``observation.state`` statistics as lerobot-train passes them."""
     torch.manual_seed(0)
-    stats = {
-        OBS_STATE: {"mean": torch.tensor([0.5, 0.0, 0.0, 0.5]), "std": torch.tensor([2.0, 1.0, 1.0, 0.5])}
-    }
-    policy = ParkformerPolicy(tiny_config(), dataset_stats=stats)
-    policy.eval()
+    stats = {OBS_STATE: {"mean": torch.tensor(mean), "std": torch.tensor(std)}}
+    return ParkformerPolicy(tiny_config(), dataset_stats=stats).eval()
+
+
+def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
+    policy = _policy_with_state_stats([0.5, 0.0, 0.0, 0.5], [2.0, 1.0, 1.0, 0.5])
     batch = synthetic_batch(3)
     batch[ACTION][:, :, 0] = 0.5
     state = batch[OBS_STATE]
@@ -340,12 +342,7 @@ def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
 def test_steer_change_loss_weight_reweights_samples_where_the_command_leaves_the_wheel_angle():
     from lerobot_parkformer.modeling_parkformer import MAX_STEER_RAD, STEER_STATE_INDEX
 
-    torch.manual_seed(0)
-    stats = {
-        OBS_STATE: {"mean": torch.tensor([0.5, 0.0, 0.1, 0.5]), "std": torch.tensor([2.0, 1.0, 0.3, 0.5])}
-    }
-    policy = ParkformerPolicy(tiny_config(), dataset_stats=stats)
-    policy.eval()
+    policy = _policy_with_state_stats([0.5, 0.0, 0.1, 0.5], [2.0, 1.0, 0.3, 0.5])
     batch = synthetic_batch(3, bins=policy.config.action_bins)
     wheel = torch.tensor([0.0, 0.5, -1.0]) * MAX_STEER_RAD  # raw angles: straight, half lock, full right lock
     batch[OBS_STATE][:, STEER_STATE_INDEX] = (wheel - 0.1) / 0.3
