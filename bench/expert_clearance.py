@@ -12,7 +12,9 @@ itself passes within a few decimetres of a parked car.
         --table docs/results/start_side_2026-12-17/table_ahead_parallel.json.gz --output clearance_parallel.json
 
 ``--soft-clearance`` / ``--clearance-weight`` replace the parallel planner's soft-clearance cost (all its attempts;
-``gym_parking.expert.expert.PARALLEL_PLANNER``) to see whether a more cautious cost moves the paths.
+``gym_parking.expert.expert.PARALLEL_PLANNER``) to see whether a more cautious cost moves the paths;
+``--opening-margin M`` plans each path's first ``--opening-length`` metres with a hard clearance of M first
+(``gym_parking.expert.with_opening_margin``).
 """
 
 from __future__ import annotations
@@ -48,7 +50,7 @@ def expert_clearance(args: argparse.Namespace) -> dict[str, Any]:
     import gymnasium as gym
 
     import gym_parking  # noqa: F401
-    from gym_parking.expert import ExpertConfig, ParkingExpert
+    from gym_parking.expert import ExpertConfig, ParkingExpert, with_opening_margin
     from gym_parking.expert.geometry import centre_to_rear, footprint_template
     from lerobot_parkformer.benchmark.protocol import make_runs
     from lerobot_parkformer.benchmark.runner import GYM_IDS
@@ -61,6 +63,8 @@ def expert_clearance(args: argparse.Namespace) -> dict[str, Any]:
         if args.clearance_weight is not None:
             changes["clearance_weight"] = args.clearance_weight
         config = replace(config, parallel=tuple(replace(pc, **changes) for pc in config.parallel))
+    if args.opening_margin is not None:
+        config = with_opening_margin(config, args.opening_margin, args.opening_length, (args.scenario,))
     collisions = read_table_collisions(Path(args.table), args.scenario) if args.table else {}
     t0 = time.perf_counter()
     # The benchmark's expert row's env: the protocol's world, no cameras (the clearance is geometry).
@@ -102,6 +106,8 @@ def expert_clearance(args: argparse.Namespace) -> dict[str, Any]:
         "early_s": args.early,
         "soft_clearance": args.soft_clearance,
         "clearance_weight": args.clearance_weight,
+        "opening_margin": args.opening_margin,
+        "opening_length": args.opening_length,
         "table": args.table,
         "wall_s": round(time.perf_counter() - t0, 1),
         "starts": starts,
@@ -143,6 +149,13 @@ def main() -> None:
     )
     parser.add_argument("--soft-clearance", type=float, default=None)
     parser.add_argument("--clearance-weight", type=float, default=None)
+    parser.add_argument(
+        "--opening-margin",
+        type=float,
+        default=None,
+        help="plan with this hard clearance over each path's first --opening-length m first (with_opening_margin)",
+    )
+    parser.add_argument("--opening-length", type=float, default=4.0)
     parser.add_argument("--output", default=None, help="write the per-start JSON here")
     args = parser.parse_args()
     if args.early <= 0:

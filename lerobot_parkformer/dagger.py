@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
-from gym_parking.expert.expert import ExpertConfig, ParkingExpert
+from gym_parking.expert.expert import ExpertConfig, ParkingExpert, with_opening_margin
 
 DAGGER_MAX_REPLANS = 12
 """Re-plans the labelling expert may make per episode (the expert's own episodes allow 4): a drifting policy needs
@@ -63,6 +63,7 @@ class DaggerDriver:
         device: str = "cpu",
         stall_takeover_s: float | None = None,
         takeover_steps: int = 10,
+        expert_opening_margin: float | None = None,
     ) -> None:
         import torch
 
@@ -81,9 +82,10 @@ class DaggerDriver:
             )
         # Recorder workers share the cores; one thread each is also what makes inference reproducible.
         torch.set_num_threads(1)
-        self.expert = ParkingExpert(
-            replace(ExpertConfig(), max_replans=DAGGER_MAX_REPLANS), snap=DEFAULT_ACTION_BINS
-        )
+        expert_config = replace(ExpertConfig(), max_replans=DAGGER_MAX_REPLANS)
+        if expert_opening_margin is not None:
+            expert_config = with_opening_margin(expert_config, expert_opening_margin)
+        self.expert = ParkingExpert(expert_config, snap=DEFAULT_ACTION_BINS)
         self.loaded = load_policy(path, "perpendicular", device=device)
         self.expert_share = float(expert_share)
         self.stall_takeover_s = stall_takeover_s

@@ -84,6 +84,14 @@ def test_settings_roundtrip_and_fingerprint() -> None:
         RecordSettings(start_side="left")
     with pytest.raises(ValueError, match="start_distance"):
         RecordSettings(start_distance=(9.0, 8.0))
+    # And the expert's opening margin.
+    assert "expert_opening_margin" not in s.to_dict()
+    wide = RecordSettings(episodes=6, scenarios=("parallel",), expert_opening_margin=0.5)
+    assert RecordSettings.from_dict(wide.to_dict()) == wide
+    assert wide.fingerprint() != RecordSettings(episodes=6, scenarios=("parallel",)).fingerprint()
+    for bad in (0.0, -0.3, math.nan):
+        with pytest.raises(ValueError, match="expert_opening_margin"):
+            RecordSettings(expert_opening_margin=bad)
 
 
 def test_cli_parses_the_start_options() -> None:
@@ -97,6 +105,24 @@ def test_cli_parses_the_start_options() -> None:
     for bad in (["--start-distance", "7"], ["--start-distance", "8,6"], ["--start-side", "left"]):
         with pytest.raises(SystemExit):
             parser.parse_args(["record", *bad])
+    assert parser.parse_args(["record"]).expert_opening_margin is None
+    assert parser.parse_args(["record", "--expert-opening-margin", "0.5"]).expert_opening_margin == 0.5
+
+
+def test_expert_driver_takes_the_opening_margin() -> None:
+    from parking_dataset.drivers import make_driver
+
+    plain, wide = make_driver("expert"), make_driver("expert", expert_opening_margin=0.5)
+    assert all(pc.opening_margin is None for pc in plain.config.parallel)
+    # Each street attempt first with the margin, then as before; the lot is untouched.
+    n = len(plain.config.parallel)
+    assert [pc.opening_margin for pc in wide.config.parallel] == [0.5] * n + [None] * n
+    assert wide.config.parallel[n:] == plain.config.parallel
+    assert wide.config.perpendicular == plain.config.perpendicular
+    with pytest.raises(ValueError, match="opening margin"):
+        make_driver("expert", expert_opening_margin=0.1)  # not above the street planner's own margin
+    with pytest.raises(ValueError, match="expert_opening_margin"):
+        make_driver("tests.some_module:factory", expert_opening_margin=0.5)
 
 
 def test_manifest_refuses_other_settings(tmp_path) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
@@ -11,10 +12,16 @@ import rsplan
 
 import gym_parking  # noqa: F401  (registers the env ids)
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
-from gym_parking.expert import ParkingExpert, run_expert_episodes, summarize
+from gym_parking.expert import (
+    ExpertConfig,
+    ParkingExpert,
+    run_expert_episodes,
+    summarize,
+    with_opening_margin,
+)
 from gym_parking.expert.cli import main as cli_main
 from gym_parking.expert.controller import PedestrianGuard, gear_segments, speed_profile
-from gym_parking.expert.expert import ego_pose_from_obs, wrong_gear_to_brake
+from gym_parking.expert.expert import OPENING_LENGTH, ego_pose_from_obs, wrong_gear_to_brake
 from gym_parking.expert.geometry import (
     ClearanceMap,
     Primitive,
@@ -26,7 +33,7 @@ from gym_parking.expert.geometry import (
     rear_to_centre,
     sample_primitives,
 )
-from gym_parking.expert.planner import reeds_shepp_words, reverse_primitives
+from gym_parking.expert.planner import Planner, reeds_shepp_words, reverse_primitives
 from gym_parking.pedestrians import PEDESTRIAN_RADIUS, Pedestrian
 from gym_parking.vehicle import VehicleParams, footprint, wrap_angle
 
@@ -185,6 +192,69 @@ def test_planned_path_is_feasible(scenario: str, seeds: tuple[int, ...]) -> None
                 and y0 < car[:, 1].min()
                 and car[:, 1].max() < y1
             )
+
+
+def _opening_gap(u, path, length: float) -> float:
+    """Smallest exact distance (m) of the car outline to any box over a path's first ``length`` m."""
+    boxes = [box_corners(b) for b in u.scene.boxes]
+    gaps = []
+    for k in np.flatnonzero(path.s <= length)[::2]:
+        car = footprint(
+            *rear_to_centre(path.x[k], path.y[k], path.yaw[k], PARAMS.rear_axle_offset),
+            PARAMS.length,
+            PARAMS.width,
+        )
+        gaps.append(min(_convex_distance(car, corners) for corners in boxes))
+    return min(gaps)
+
+
+def test_opening_margin_widens_a_tight_street_opening_and_still_parks() -> None:
+    """From the protocol's street start slot 1 / pose 1 the expert's opening passes about 0.2 m from a parked car;
+    with ``with_opening_margin(0.5)`` the path's first 4 m keep 0.5 m (exact geometry) and it still parks."""
+    from lerobot_parkformer.benchmark.protocol import make_runs
+
+    run = next(
+        r for r in make_runs("parallel") if (r.target_slot, r.start_pose_index, r.repetition) == (1, 1, 0)
+    )
+    gaps, parked = {}, {}
+    for name, config in (("plain", ExpertConfig()), ("wide", with_opening_margin(ExpertConfig(), 0.5))):
+        env = _env("parallel")
+        obs, _ = env.reset(seed=run.seed, options=run.reset_options())
+        expert = ParkingExpert(config, snap=True)
+        expert.reset(env)
+        gaps[name] = _opening_gap(env.unwrapped, expert.last_plan.path, OPENING_LENGTH)
+        info, done = {}, False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(expert.act(obs))
+            done = terminated or truncated
+        parked[name] = info.get("termination")
+        env.close()
+    assert gaps["plain"] < 0.35, gaps
+    assert gaps["wide"] > 0.49, gaps
+    assert parked == {"plain": "success", "wide": "success"}
+
+
+def test_opening_margin_binds_only_where_the_start_keeps_it() -> None:
+    """A start closer to an obstacle than the opening margin plans exactly as without it (else it could never
+    leave), and a margin not above the planner's own is refused."""
+    env = _env("parallel", max_pedestrians=0)
+    env.reset(seed=0)
+    expert = ParkingExpert()
+    expert.reset(env)
+    u = env.unwrapped
+    start = centre_to_rear(u.ego.x, u.ego.y, u.ego.yaw, PARAMS.rear_axle_offset)
+    base = expert.planner_configs[0]
+    start_gap = float(
+        expert.cmap.pose_clearance(np.array([start]), footprint_template(PARAMS, spacing=0.1))[0]
+    )
+    held = replace(base, opening_margin=start_gap + 0.3)
+    plain = Planner(expert.cmap, PARAMS, base).plan(start, expert.goal)
+    same = Planner(expert.cmap, PARAMS, held).plan(start, expert.goal)
+    assert plain.path is not None and same.primitives == plain.primitives
+    with pytest.raises(ValueError, match="opening_margin"):
+        Planner(expert.cmap, PARAMS, replace(base, opening_margin=base.margin))
+    with pytest.raises(ValueError, match="opening margin"):
+        with_opening_margin(ExpertConfig(), 0.1)
 
 
 # ---------------------------------------------------------------------------------------------- tracker

@@ -140,6 +140,12 @@ def _making_text(info: dict[str, Any]) -> str:
             "behind": ", the car past the slot",
         }[side]
         lane_ends += f"\n- start poses: {lo:g}-{hi:g} m from the slot centre{where} (training-time option)"
+    opening = settings.get("expert_opening_margin")
+    if opening is not None:
+        lane_ends += (
+            f"\n- street: the expert plans the first metres of each path with {opening:g} m clearance to parked "
+            "cars and kerb where it can (a wider opening)"
+        )
     return f"""- generator: `parking-dataset record`, settings fingerprint `{info["settings_fingerprint"]}`; full
   settings in `meta/parking_dataset.json`
 - target slots: split `{settings["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones){lane_ends}

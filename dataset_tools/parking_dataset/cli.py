@@ -153,6 +153,14 @@ def build_parser() -> argparse.ArgumentParser:
         "has driven past it) or any (default: the world's mixture, lot 50/50, street 30 %% ahead)",
     )
     rec.add_argument(
+        "--expert-opening-margin",
+        type=float,
+        default=None,
+        metavar="M",
+        help="street: the expert plans each path's first 4 m with a hard clearance of M metres to parked cars and "
+        "kerb first, then as usual (a wider opening; gym_parking.expert.with_opening_margin). Default: off",
+    )
+    rec.add_argument(
         "--max-steps",
         type=int,
         default=None,
@@ -293,6 +301,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
         lane_end_prob=args.lane_end_prob,
         start_distance=args.start_distance,
         start_side=args.start_side,
+        expert_opening_margin=args.expert_opening_margin,
     )
     if args.push_to_hub:
         try:
@@ -307,6 +316,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
             settings.dagger_expert_share,
             settings.dagger_stall_takeover_s,
             settings.dagger_takeover_steps,
+            settings.expert_opening_margin,
         )  # fail before starting workers when the expert is missing
     except (ExpertUnavailableError, FileNotFoundError, ValueError) as err:
         print(f"error: {err}", file=sys.stderr)

@@ -26,20 +26,28 @@ def make_driver(
     expert_share: float = 0.0,
     stall_takeover_s: float | None = None,
     takeover_steps: int = 10,
+    expert_opening_margin: float | None = None,
 ) -> Driver:
     """Build the driver called ``name``: ``expert``, ``dagger`` (``policy_path`` drives, the expert labels; see
-    ``lerobot_parkformer.dagger``) or ``package.module:callable`` (a class or factory)."""
+    ``lerobot_parkformer.dagger``) or ``package.module:callable`` (a class or factory). ``expert_opening_margin``:
+    the expert's street plans hold their opening to this clearance (``gym_parking.expert.with_opening_margin``)."""
+    if expert_opening_margin is not None and name not in (DAGGER, EXPERT):
+        raise ValueError(f"expert_opening_margin applies to the expert and dagger drivers, not {name!r}")
     if name == DAGGER:
         if policy_path is None:
             raise ValueError("The dagger driver needs the policy checkpoint that drives (--dagger PATH)")
         from lerobot_parkformer.dagger import DaggerDriver
 
         return DaggerDriver(
-            policy_path, expert_share, stall_takeover_s=stall_takeover_s, takeover_steps=takeover_steps
+            policy_path,
+            expert_share,
+            stall_takeover_s=stall_takeover_s,
+            takeover_steps=takeover_steps,
+            expert_opening_margin=expert_opening_margin,
         )
     if name == EXPERT:
         try:
-            from gym_parking.expert.expert import ParkingExpert
+            from gym_parking.expert.expert import ExpertConfig, ParkingExpert, with_opening_margin
         except ImportError as err:
             raise ExpertUnavailableError(
                 "The parking expert is not available: `from gym_parking.expert.expert import ParkingExpert` failed "
@@ -47,7 +55,10 @@ def make_driver(
             ) from err
         # The expert snaps its own control to the dataset's bins, so what it believes it commanded is what the env
         # executes (the recorder snaps again, which leaves a snapped value unchanged).
-        return ParkingExpert(snap=DEFAULT_ACTION_BINS)
+        config = ExpertConfig()
+        if expert_opening_margin is not None:
+            config = with_opening_margin(config, expert_opening_margin)
+        return ParkingExpert(config, snap=DEFAULT_ACTION_BINS)
     module_name, sep, attr = name.partition(":")
     if not sep or not module_name or not attr:
         raise ValueError(f"Driver must be 'expert' or 'module:callable', got {name!r}")

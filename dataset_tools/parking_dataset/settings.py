@@ -34,6 +34,7 @@ _LATER_FIELDS: dict[str, Any] = {
     "lane_end_prob": 0.0,
     "start_distance": list(START_DISTANCE),
     "start_side": "any",
+    "expert_opening_margin": None,
 }
 """Settings added after the first recordings, with the defaults at which ``to_dict`` leaves them out."""
 
@@ -122,6 +123,10 @@ class RecordSettings:
     start_side: str = "any"
     """Where the target slot lies along the start heading: ``any`` (the world's mixture), ``ahead`` or ``behind``
     (``layout.START_SIDES``)."""
+    expert_opening_margin: float | None = None
+    """Street only: the expert (driving, or labelling a DAgger run) plans each path's first metres with this hard
+    clearance to parked cars and kerb first (``gym_parking.expert.with_opening_margin``), m; None: its usual
+    margins."""
 
     def __post_init__(self) -> None:
         if self.episodes < 1:
@@ -147,6 +152,9 @@ class RecordSettings:
         if not (0.0 <= self.lane_end_prob <= 1.0):
             raise ValueError(f"lane_end_prob must be in [0, 1], got {self.lane_end_prob}")
         check_start_options(self.start_distance, self.start_side)
+        m = self.expert_opening_margin
+        if m is not None and not (math.isfinite(m) and m > 0):
+            raise ValueError(f"expert_opening_margin must be a positive number of metres, got {m}")
         if not (0.0 <= self.dagger_expert_share <= 1.0):
             raise ValueError(f"dagger_expert_share must be in [0, 1], got {self.dagger_expert_share}")
         if self.dagger_stall_takeover_s is not None and (
@@ -170,8 +178,8 @@ class RecordSettings:
         return {s: n + (1 if i < k else 0) for i, s in enumerate(self.scenarios)}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance`` and ``start_side`` are left
-        out at their defaults so that the fingerprints of recordings made before they existed stay valid (an
+        """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance``, ``start_side`` and
+        ``expert_opening_margin`` are left out at their defaults so that the fingerprints of recordings made before they existed stay valid (an
         interrupted one still resumes)."""
         data = json.loads(json.dumps(asdict(self)))
         for key, default in _LATER_FIELDS.items():

@@ -148,6 +148,7 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
         settings.dagger_expert_share,
         settings.dagger_stall_takeover_s,
         settings.dagger_takeover_steps,
+        settings.expert_opening_margin,
     )
     envs: dict[str, ParkingEnv] = {}
     kept: list[dict[str, Any]] = []

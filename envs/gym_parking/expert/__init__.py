@@ -5,6 +5,20 @@
 ``parking-expert`` (``gym_parking.expert.cli``) prints them.
 """
 
-from .expert import EpisodeRecord, ExpertConfig, ParkingExpert, run_expert_episodes, summarize
+from .expert import (
+    EpisodeRecord,
+    ExpertConfig,
+    ParkingExpert,
+    run_expert_episodes,
+    summarize,
+    with_opening_margin,
+)
 
-__all__ = ["EpisodeRecord", "ExpertConfig", "ParkingExpert", "run_expert_episodes", "summarize"]
+__all__ = [
+    "EpisodeRecord",
+    "ExpertConfig",
+    "ParkingExpert",
+    "run_expert_episodes",
+    "summarize",
+    "with_opening_margin",
+]

@@ -17,6 +17,9 @@ Why this design:
   needs a straight stretch to settle the heading below the 0.5 deg target.
 - Collision checks run against a distance field of the static boxes (``ClearanceMap``) with a margin; budgets are
   counted in expansions so that an episode plans the same path however busy the machine is.
+- An optional wider margin for the path's first metres (``opening_margin``) is a test on each complete candidate
+  (a shot with the branch it completes, and each shortcut), not a cost: a cost hardly moves a greedy search,
+  a rejected candidate makes it look further.
 
 All poses here are REAR-AXLE poses (see ``geometry``).
 """
@@ -26,6 +29,7 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -110,6 +114,12 @@ class PlannerConfig:
     """Sampling step of collision checks along a path, m."""
     search: str = "both"
     """``reverse`` (grow the tree from the goal), ``forward`` (from the start) or ``both`` (reverse, then forward)."""
+    opening_margin: float | None = None
+    """Hard clearance over the path's first ``opening_length`` metres (driving order), where the start pose itself
+    keeps it; None: ``margin`` there too. A wider opening leaves room for a learned driver that lags the expert's
+    steering by a few steps (``bench/expert_clearance.py``); inside the slot the plain ``margin`` still applies."""
+    opening_length: float = 4.0
+    """Driven distance from the start over which ``opening_margin`` applies, m."""
 
 
 @dataclass(frozen=True)
@@ -147,6 +157,12 @@ class Planner:
         self.params = params
         self.config = config or PlannerConfig()
         self.checker = CarChecker(cmap, params, self.config.margin)
+        om = self.config.opening_margin
+        if om is not None and not (math.isfinite(om) and om > self.config.margin):
+            raise ValueError(f"opening_margin must be a number above margin ({self.config.margin}), got {om}")
+        self.opening_checker = CarChecker(cmap, params, om) if om is not None else None
+        self._opening_start: tuple[float, float, float] | None = None
+        """The start whose opening is held to ``opening_margin`` in the current ``plan`` (None: no constraint)."""
         k = 1.0 / self.config.turn_radius
         self._curvatures = (-k, -0.5 * k, 0.0, 0.5 * k, k)
 
@@ -190,6 +206,23 @@ class Planner:
     def pose_free(self, pose: tuple[float, float, float]) -> bool:
         return self.checker.free(np.array([pose], dtype=np.float64))
 
+    def opening_clear(self, start: tuple[float, float, float], prims: list[Primitive]) -> bool:
+        """Whether the first ``opening_length`` m of a path (primitives in driving order from ``start``) keep
+        ``opening_margin`` from every obstacle. True when the planner has no opening margin."""
+        if self.opening_checker is None:
+            return True
+        sp = sample_primitives(start, prims, self.config.check_step)
+        poses = sp.poses()[sp.s <= self.config.opening_length]
+        return bool(self.opening_checker.free(poses))
+
+    def _opening_ok(self, prims: list[Primitive], from_goal: bool) -> bool:
+        """``opening_clear`` for a whole candidate in search order (un-parking order when ``from_goal``), if the
+        current plan holds its opening to the margin."""
+        if self._opening_start is None:
+            return True
+        driving = reverse_primitives(prims) if from_goal else prims
+        return self.opening_clear(self._opening_start, merge_primitives(driving))
+
     # ------------------------------------------------------------------ goal
     def _goal_options(
         self, goal: GoalSpec
@@ -216,8 +249,10 @@ class Planner:
         prev_curvature: float | None = None,
         cost_bound: float = math.inf,
         flip: bool = False,
+        accept: Callable[[list[Primitive]], bool] | None = None,
     ) -> tuple[list[Primitive], float] | None:
-        """Cheapest collision-free Reeds-Shepp + runway path from ``pose`` to the goal, or None."""
+        """Cheapest collision-free Reeds-Shepp + runway path from ``pose`` to the goal, or None. ``accept``: an
+        extra test a collision-free word must pass (the opening margin of the whole candidate it completes)."""
         cands = []
         for pre, runway, bonus in options:
             for word in reeds_shepp_words(pose, pre, self.config.turn_radius):
@@ -228,7 +263,7 @@ class Planner:
         cands.sort(key=lambda t: t[0])
         for cost, prims in cands:
             ok, clear, step = self.check_along(pose, prims)
-            if ok:
+            if ok and (accept is None or accept(prims)):
                 return prims, cost + self.clearance_cost(clear, step)
         return None
 
@@ -276,6 +311,12 @@ class Planner:
         the start.
         """
         t0 = time.perf_counter()
+        start_pose = np.array([start], dtype=np.float64)
+        # The opening margin binds only where the start itself keeps it (a car parked tight beside a planter
+        # could otherwise never leave); then every candidate path's first metres are held to it.
+        self._opening_start = (
+            start if self.opening_checker is not None and self.opening_checker.free(start_pose) else None
+        )
         options = self._goal_options(goal)
         if not options:
             return PlanResult(None, math.inf, 0, 0, time.perf_counter() - t0)
@@ -346,7 +387,16 @@ class Planner:
             if scheduled and math.hypot(target[0] - x, target[1] - y) < c.shot_distance:
                 shots += 1
                 bound = best[0] - g if best is not None else math.inf
-                res = self.shot((x, y, yaw), shot_options, d_prev, k_prev, bound, flip=from_goal)
+                accept = None
+                if self._opening_start is not None:
+                    head = self._chain_primitives(nodes, prefixes, idx)
+
+                    def accept(tail: list[Primitive], head: list[Primitive] = head) -> bool:
+                        return self._opening_ok(head + tail, from_goal)
+
+                res = self.shot(
+                    (x, y, yaw), shot_options, d_prev, k_prev, bound, flip=from_goal, accept=accept
+                )
                 if res is not None:
                     prims, cost = res
                     if best is None or g + cost < best[0]:
@@ -377,6 +427,15 @@ class Planner:
         path = sample_primitives(start, prims, step=0.05)
         return PlanResult(path, total, expansions, shots, elapsed, prims)
 
+    @staticmethod
+    def _chain_primitives(nodes, prefixes, idx: int) -> list[Primitive]:
+        """The primitives from the tree's root (its prefix first) to node ``idx``, in search order."""
+        steps = []
+        while nodes[idx][4] >= 0:
+            steps.append(nodes[idx][5])
+            idx = nodes[idx][4]
+        return prefixes[idx] + steps[::-1]
+
     def _shortcut(self, start, nodes, chain_idx, prefix, steps, tail, from_goal: bool, tries: int = 12):
         """Replace the tree part of a solution by one Reeds-Shepp word where that is cheaper and collision-free.
 
@@ -398,7 +457,7 @@ class Planner:
                     continue
                 cand = head + res[0]
                 cost = self.path_cost(merge_primitives(cand), flip=True)
-                if cost < best_cost - 0.1:
+                if cost < best_cost - 0.1 and self._opening_ok(cand, from_goal):
                     return cand
             return best
         # Driving order: a direct word from the start to node k, then the rest of the tree and the shot.
@@ -409,7 +468,7 @@ class Planner:
                 continue
             cand = res[0] + steps[k:] + tail
             cost = self.path_cost(merge_primitives(cand))
-            if cost < best_cost - 0.1:
+            if cost < best_cost - 0.1 and self._opening_ok(cand, from_goal):
                 return cand
         return best
 
