@@ -116,3 +116,28 @@ def test_compare_refuses_rows_that_do_not_pair_up(tmp_path: Path) -> None:
         C.load_row(str(tmp_path / "bad.json"))
     with pytest.raises(SystemExit, match="different protocols"):
         C.main([str(a), str(b)])
+
+
+def test_compare_pools_rows_joined_by_plus(tmp_path: Path) -> None:
+    a1 = _table(tmp_path / "a1.json", "a1", ["success"] * 4 + ["collision:obstacle"] * 4)
+    a2 = _table(tmp_path / "a2.json", "a2", ["success"] * 6 + ["timeout"] * 2)
+    b = _table(tmp_path / "b.json", "b", ["success"] * 2 + ["timeout"] * 6)
+    name, pooled = C.load_pooled(f"{a1}+{a2}:a2")
+    assert name == "a1+a2" and len(pooled["parallel"]["row"]["runs"]) == 16
+    _, single = C.load_pooled(str(b))  # one spec: load_row's answer
+    assert single == C.load_row(str(b))[1]
+    # Pooled against pooled: counts over 16 runs a side, the p of those counts.
+    _, b2 = C.load_pooled(f"{b}+{b}")
+    rows = {r["what"]: r for r in C.compare_scenario(pooled["parallel"], b2["parallel"])}
+    assert (rows["SR"]["a"], rows["SR"]["b"], rows["SR"]["n"]) == (10, 4, 16)
+    assert rows["SR"]["p"] == pytest.approx(C.fisher_exact_two_sided(10, 16, 4, 16))
+    assert (rows["slot 1"]["a"], rows["slot 1"]["n"]) == (8, 8)
+    # Pooled against a single row: the run counts differ, refused.
+    with pytest.raises(ValueError, match="runs of the same protocol"):
+        C.compare_scenario(pooled["parallel"], single["parallel"])
+    other = _table(tmp_path / "o.json", "o", ["success"] * 8, digest="other")
+    with pytest.raises(ValueError, match="different parallel protocols"):
+        C.load_pooled(f"{a1}+{other}")
+    assert C.main([f"{a1}+{a2}", f"{b}+{b}", "--json", str(tmp_path / "pool.json")]) == 0
+    saved = json.loads((tmp_path / "pool.json").read_text())
+    assert saved["scenarios"]["parallel"][0]["n"] == 16

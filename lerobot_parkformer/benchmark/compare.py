@@ -6,7 +6,9 @@ re-measure them from two ``table.json`` files written by ``parking-benchmark``.
     python -m lerobot_parkformer.benchmark.compare /tmp/bench_a/table.json:rowA /tmp/bench_b/table.json:rowB \
         [--scenario parallel] [--by-pose]
 
-(``table.json.gz`` works too: the per-run tables kept under ``docs/results/`` are gzipped.)
+(``table.json.gz`` works too: the per-run tables kept under ``docs/results/`` are gzipped.) A side may pool
+several rows of the same protocol, joined by ``+`` (``a1.json+a2.json``, for example two training seeds of one
+arm): their runs are counted together, so each count is over 2 x 384 runs.
 
 For each scenario both files hold (or ``--scenario``), it prints the counts of row A and row B over their runs and the
 two-sided p of Fisher's exact test on the 2 x 2 table (A: k1 of n1, B: k2 of n2) for SR, strict SR, CR, TR, each
@@ -90,6 +92,33 @@ def load_row(spec: str) -> tuple[str, dict]:
     return row, out
 
 
+POOL_SEPARATOR = "+"
+
+
+def load_pooled(spec: str) -> tuple[str, dict]:
+    """``load_row`` for one spec or several joined by ``+``: the rows' runs pooled per scenario (the scenarios all
+    of them hold). Raises ValueError when the pooled rows ran different protocols (their runs would not pair up
+    with the other side's)."""
+    if Path(spec).exists() or POOL_SEPARATOR not in spec:
+        return load_row(spec)
+    loaded = [load_row(part) for part in spec.split(POOL_SEPARATOR)]
+    names = [name for name, _ in loaded]
+    shared = [s for s in loaded[0][1] if all(s in scenarios for _, scenarios in loaded)]
+    if not shared:
+        raise ValueError(f"{spec}: the pooled rows share no scenario")
+    out = {}
+    for scenario in shared:
+        entries = [scenarios[scenario] for _, scenarios in loaded]
+        digests = {e["protocol"].get("digest") for e in entries}
+        if len(digests) != 1:
+            raise ValueError(
+                f"{spec}: the pooled rows ran different {scenario} protocols (digests {sorted(digests)})"
+            )
+        runs = [run for e in entries for run in e["row"]["runs"]]
+        out[scenario] = {"protocol": entries[0]["protocol"], "row": {"runs": runs}}
+    return POOL_SEPARATOR.join(names), out
+
+
 _HEADLINE = ("SR", "strict SR", "CR", "TR")
 
 
@@ -160,15 +189,15 @@ def markdown(name_a: str, name_b: str, scenario: str, rows: list[dict]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("a", help="first row: path/to/table.json[:ROW]")
-    p.add_argument("b", help="second row: path/to/table.json[:ROW]")
+    p.add_argument("a", help="first row: path/to/table.json[:ROW], or several joined by + (pooled)")
+    p.add_argument("b", help="second row: path/to/table.json[:ROW], or several joined by + (pooled)")
     p.add_argument("--scenario", action="append", help="only this scenario (repeatable); default: all shared")
     p.add_argument("--by-pose", action="store_true", help="also each (slot, start pose)'s successes")
     p.add_argument("--json", type=Path, help="also write the comparison here")
     args = p.parse_args(argv)
     try:
-        name_a, a = load_row(args.a)
-        name_b, b = load_row(args.b)
+        name_a, a = load_pooled(args.a)
+        name_b, b = load_pooled(args.b)
         if name_a == name_b:
             name_a, name_b = f"{name_a} (A)", f"{name_b} (B)"
         shared = [s for s in a if s in b]
