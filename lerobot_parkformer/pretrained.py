@@ -13,15 +13,18 @@ from __future__ import annotations
 from pathlib import Path
 
 PRETRAINED_DIR = Path(__file__).parent / "pretrained"
-DEFAULT_CHECKPOINT = "parkformer_bev_ahead_cpu"
+DEFAULT_CHECKPOINT = "parkformer_bev_opening_cpu"
 """ParkFormer with ground-truth BEV perception: ``parkformer_bev_cpu`` (the CPU recipe
 ``configs/parkformer_bev_cpu.json``) after six DAgger rounds (``configs/parkformer_bev_dagger_cpu.json``,
 ``bench/dagger_round.sh``; the fourth with plain cross-entropy on standing holds, the fifth with street episodes
 whose parking lane ends right beside the target, the sixth on fresh data of the shift-and-go expert only), trained
 on for 3,500 more steps of the sixth round's data (``parkformer_bev_dagger6_5k_cpu``), then fine-tuned 1,500
-steps with a round of lot episodes it drove from starts with the slot ahead (see its ``TRAINING.md``).
+steps with a round of lot episodes it drove from starts with the slot ahead (``parkformer_bev_ahead_cpu``), then
+fine-tuned 1,500 steps with the steering keyframes up-weighted 3x on street demonstrations of the expert with a
+wider opening (``--expert-opening-margin 0.5``) and a fixed-label slot-ahead lot round (see its ``TRAINING.md``).
 ``parkformer_bev_dagger1_cpu``, ``parkformer_bev_dagger3_cpu``, ``parkformer_bev_dagger4_cpu``,
-``parkformer_bev_dagger5_cpu``, ``parkformer_bev_dagger6_cpu`` and ``parkformer_bev_dagger6_5k_cpu`` still ship."""
+``parkformer_bev_dagger5_cpu``, ``parkformer_bev_dagger6_cpu``, ``parkformer_bev_dagger6_5k_cpu`` and
+``parkformer_bev_ahead_cpu`` still ship."""
 
 
 def available_checkpoints() -> list[str]:
