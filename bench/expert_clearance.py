@@ -52,6 +52,7 @@ def expert_clearance(args: argparse.Namespace) -> dict[str, Any]:
     import gym_parking  # noqa: F401
     from gym_parking.expert import ExpertConfig, ParkingExpert, with_opening_margin
     from gym_parking.expert.geometry import centre_to_rear, footprint_template
+    from gym_parking.expert.planner import OPENING_LENGTH
     from lerobot_parkformer.benchmark.protocol import make_runs
     from lerobot_parkformer.benchmark.runner import GYM_IDS
 
@@ -64,6 +65,8 @@ def expert_clearance(args: argparse.Namespace) -> dict[str, Any]:
             changes["clearance_weight"] = args.clearance_weight
         config = replace(config, parallel=tuple(replace(pc, **changes) for pc in config.parallel))
     if args.opening_margin is not None:
+        if args.opening_length is None:
+            args.opening_length = OPENING_LENGTH  # recorded in the result as used
         config = with_opening_margin(config, args.opening_margin, args.opening_length, (args.scenario,))
     collisions = read_table_collisions(Path(args.table), args.scenario) if args.table else {}
     t0 = time.perf_counter()
@@ -155,7 +158,9 @@ def main() -> None:
         default=None,
         help="plan with this hard clearance over each path's first --opening-length m first (with_opening_margin)",
     )
-    parser.add_argument("--opening-length", type=float, default=4.0)
+    parser.add_argument(
+        "--opening-length", type=float, default=None, help="default: the planner's OPENING_LENGTH"
+    )
     parser.add_argument("--output", default=None, help="write the per-start JSON here")
     args = parser.parse_args()
     if args.early <= 0:

@@ -179,8 +179,8 @@ class RecordSettings:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance``, ``start_side`` and
-        ``expert_opening_margin`` are left out at their defaults so that the fingerprints of recordings made before they existed stay valid (an
-        interrupted one still resumes)."""
+        ``expert_opening_margin`` are left out at their defaults so that the fingerprints of recordings made before
+        they existed stay valid (an interrupted one still resumes)."""
         data = json.loads(json.dumps(asdict(self)))
         for key, default in _LATER_FIELDS.items():
             if data[key] == default:

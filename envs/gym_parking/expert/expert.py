@@ -28,7 +28,7 @@ from ..env import ParkingEnv, slot_errors
 from ..vehicle import VehicleParams, gear_change_pending, wrap_angle
 from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig
 from .geometry import ClearanceMap, centre_to_rear
-from .planner import GoalSpec, Planner, PlannerConfig, PlanResult
+from .planner import OPENING_LENGTH, GoalSpec, Planner, PlannerConfig, PlanResult
 
 
 class Snapper(Protocol):
@@ -93,11 +93,6 @@ class ExpertConfig:
     DAgger policy drove to; False gives the labels of DAgger sets recorded before session 18."""
 
 
-OPENING_LENGTH = 4.0
-"""Driven distance from each plan's start held to the opening margin (``with_opening_margin``), m: about the first
-3 s of the street's opening, where a learned driver's steer lag meets the parked cars."""
-
-
 def with_opening_margin(
     config: ExpertConfig,
     margin: float,
@@ -105,19 +100,14 @@ def with_opening_margin(
     scenarios: tuple[str, ...] = ("parallel",),
 ) -> ExpertConfig:
     """``config`` with each planner attempt of ``scenarios`` first tried with a hard clearance of ``margin`` m over
-    the first ``length`` m of the path (``PlannerConfig.opening_margin``), then, if none of those finds a path, as
-    before. Inside the slot the attempts keep their own margins, so the expert still parks where it did."""
+    the first ``length`` m of the path (``PlannerConfig.opening_margin``, which refuses a margin not above the
+    attempt's own), then, if none of those finds a path, as before. Inside the slot the attempts keep their own
+    margins, so the expert still parks where it did."""
     changes = {}
     for scenario in scenarios:
         if scenario not in ("perpendicular", "parallel"):
             raise ValueError(f"Unknown scenario {scenario!r} for the opening margin")
         attempts = getattr(config, scenario)
-        widest = max(pc.margin for pc in attempts)
-        if not (math.isfinite(margin) and margin > widest):
-            raise ValueError(
-                f"The opening margin must be above the {scenario} planner's own margins (up to {widest} m), "
-                f"got {margin}"
-            )
         held = tuple(replace(pc, opening_margin=margin, opening_length=length) for pc in attempts)
         changes[scenario] = held + attempts
     return replace(config, **changes)

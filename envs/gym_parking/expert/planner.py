@@ -46,6 +46,10 @@ from .geometry import (
     sample_primitives,
 )
 
+OPENING_LENGTH = 4.0
+"""Default driven distance from a plan's start held to ``PlannerConfig.opening_margin``, m: about the first 3 s of
+the street's opening, where a learned driver's steer lag meets the parked cars."""
+
 _RS_FAMILIES = (curves.csc, curves.ccc, curves.cccc, curves.ccsc, curves.cscc, curves.ccscc)
 
 
@@ -118,8 +122,16 @@ class PlannerConfig:
     """Hard clearance over the path's first ``opening_length`` metres (driving order), where the start pose itself
     keeps it; None: ``margin`` there too. A wider opening leaves room for a learned driver that lags the expert's
     steering by a few steps (``bench/expert_clearance.py``); inside the slot the plain ``margin`` still applies."""
-    opening_length: float = 4.0
+    opening_length: float = OPENING_LENGTH
     """Driven distance from the start over which ``opening_margin`` applies, m."""
+
+    def __post_init__(self) -> None:
+        om = self.opening_margin
+        if om is not None and not (math.isfinite(om) and om > self.margin):
+            raise ValueError(
+                f"opening_margin: the opening margin must be a number above the attempt's margin ({self.margin} m), "
+                f"got {om}"
+            )
 
 
 @dataclass(frozen=True)
@@ -157,9 +169,7 @@ class Planner:
         self.params = params
         self.config = config or PlannerConfig()
         self.checker = CarChecker(cmap, params, self.config.margin)
-        om = self.config.opening_margin
-        if om is not None and not (math.isfinite(om) and om > self.config.margin):
-            raise ValueError(f"opening_margin must be a number above margin ({self.config.margin}), got {om}")
+        om = self.config.opening_margin  # checked by PlannerConfig
         self.opening_checker = CarChecker(cmap, params, om) if om is not None else None
         self._opening_start: tuple[float, float, float] | None = None
         """The start whose opening is held to ``opening_margin`` in the current ``plan`` (None: no constraint)."""
@@ -389,10 +399,11 @@ class Planner:
                 bound = best[0] - g if best is not None else math.inf
                 accept = None
                 if self._opening_start is not None:
-                    head = self._chain_primitives(nodes, prefixes, idx)
-
-                    def accept(tail: list[Primitive], head: list[Primitive] = head) -> bool:
-                        return self._opening_ok(head + tail, from_goal)
+                    # The branch to this node is walked only for a collision-free word (most shots have none).
+                    def accept(tail: list[Primitive], idx: int = idx) -> bool:
+                        return self._opening_ok(
+                            self._chain_primitives(nodes, prefixes, idx) + tail, from_goal
+                        )
 
                 res = self.shot(
                     (x, y, yaw), shot_options, d_prev, k_prev, bound, flip=from_goal, accept=accept
