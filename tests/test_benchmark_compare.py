@@ -141,3 +141,43 @@ def test_compare_pools_rows_joined_by_plus(tmp_path: Path) -> None:
     assert C.main([f"{a1}+{a2}", f"{b}+{b}", "--json", str(tmp_path / "pool.json")]) == 0
     saved = json.loads((tmp_path / "pool.json").read_text())
     assert saved["scenarios"]["parallel"][0]["n"] == 16
+
+
+def test_compare_errors_bootstraps_the_difference_over_successes(tmp_path: Path) -> None:
+    def table(path: Path, errors: list[float], failures: int) -> dict:
+        runs = []
+        for i, pe in enumerate(errors + [9.9] * failures):  # failures' errors must not count
+            d = _run(1, i, 0, "success" if i < len(errors) else "timeout")
+            d["position_error"], d["orientation_error"] = pe, 10 * pe
+            runs.append(d)
+        proto = {"digest": "abc"}
+        path.write_text(
+            json.dumps({"scenarios": {"parallel": {"protocol": proto, "rows": {"r": {"runs": runs}}}}})
+        )
+        return C.load_row(str(path))[1]["parallel"]
+
+    a = table(tmp_path / "a.json", [0.10, 0.12, 0.14, 0.16], failures=2)
+    b = table(tmp_path / "b.json", [0.20, 0.22, 0.24, 0.26, 0.18, 0.30], failures=0)
+    pe, oe = C.compare_errors(a, b, resamples=2000, seed=0)
+    assert (pe["what"], pe["n_a"], pe["n_b"]) == ("PE (m)", 4, 6)
+    assert pe["a"] == pytest.approx(0.13) and pe["b"] == pytest.approx(0.2333333, rel=1e-6)
+    assert pe["diff"] == pytest.approx(pe["b"] - pe["a"])
+    lo, hi = pe["ci95"]
+    assert 0.0 < lo < pe["diff"] < hi < 0.2  # clearly above zero, and a real interval around the difference
+    assert oe["diff"] == pytest.approx(10 * pe["diff"])
+    # A row against itself: no difference, an interval around zero; the same seed gives the same interval.
+    self_cmp = C.compare_errors(a, a, resamples=500, seed=3)[0]
+    assert self_cmp["diff"] == 0.0 and self_cmp["ci95"][0] < 0.0 < self_cmp["ci95"][1]
+    assert self_cmp == C.compare_errors(a, a, 500, 3)[0] != C.compare_errors(a, a, 500, 4)[0]
+    # A row without a success has no mean and no interval; bad resample counts are refused.
+    none = table(tmp_path / "n.json", [], failures=4)
+    assert C.compare_errors(a, none)[0]["b"] is None and C.compare_errors(a, none)[0]["ci95"] is None
+    with pytest.raises(ValueError, match="resamples"):
+        C.compare_errors(a, b, resamples=0)
+    # The CLI writes them beside the counts.
+    assert (
+        C.main([str(tmp_path / "a.json"), str(tmp_path / "b.json"), "--json", str(tmp_path / "cmp.json")])
+        == 0
+    )
+    saved = json.loads((tmp_path / "cmp.json").read_text())
+    assert saved["errors"]["parallel"][0]["ci95"] == pytest.approx(C.compare_errors(a, b)[0]["ci95"])

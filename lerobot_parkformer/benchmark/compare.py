@@ -16,6 +16,11 @@ collision kind, each target slot's successes and, with ``--by-pose``, each (slot
 rows must have run the same protocol (the same protocol digest, so the same seeds); a row name may be left out when
 the file holds a single row. Nothing here corrects for the number of tests: a table of 20 p-values holds about one
 below 0.05 by chance, which is why the docs quote the headline rates first.
+
+Below the counts it prints the precision of the successes: PE (m) and OE (deg), each row's mean over its successful
+runs and the difference B - A with a 95 % percentile bootstrap interval (``--resamples`` resamples of each row's
+successes, drawn independently, seeded by ``--bootstrap-seed``): the paper's "target concat raises PE" is a claim
+about this difference.
 """
 
 from __future__ import annotations
@@ -26,6 +31,8 @@ import json
 import math
 from collections import defaultdict
 from pathlib import Path
+
+import numpy as np
 
 from .metrics import RunRecord, summarize
 
@@ -176,6 +183,57 @@ def compare_scenario(a: dict, b: dict, by_pose: bool = False) -> list[dict]:
     return out
 
 
+ERRORS = (("PE (m)", "position_error"), ("OE (deg)", "orientation_error"))
+"""The precision figures compared over successes: (label, ``RunRecord`` field)."""
+
+
+def compare_errors(a: dict, b: dict, resamples: int = 4000, seed: int = 0) -> list[dict]:
+    """PE and OE of two ``load_row`` scenario entries over their successes, B - A with a bootstrap interval.
+
+    Returns [{"what", "a", "b", "diff", "ci95", "n_a", "n_b"}, ...]: the means over each row's successful runs, their
+    difference B - A, and its 95 % percentile interval over ``resamples`` resamples (with replacement) of each row's
+    successes, drawn independently with ``numpy.random.default_rng(seed)``. A row without a success gives ``None``
+    for its mean, the difference and the interval.
+    """
+    if resamples < 1:
+        raise ValueError(f"resamples must be >= 1, got {resamples}")
+    rng = np.random.default_rng(seed)
+    out = []
+    for label, field in ERRORS:
+        xa, xb = (
+            np.array([d[field] for d in row["row"]["runs"] if d.get("success")], dtype=float)
+            for row in (a, b)
+        )
+        entry: dict = {"what": label, "n_a": int(xa.size), "n_b": int(xb.size)}
+        entry["a"] = float(xa.mean()) if xa.size else None
+        entry["b"] = float(xb.mean()) if xb.size else None
+        if xa.size and xb.size:
+            ma = xa[rng.integers(0, xa.size, size=(resamples, xa.size))].mean(axis=1)
+            mb = xb[rng.integers(0, xb.size, size=(resamples, xb.size))].mean(axis=1)
+            lo, hi = np.percentile(mb - ma, [2.5, 97.5])
+            entry["diff"], entry["ci95"] = entry["b"] - entry["a"], [float(lo), float(hi)]
+        else:
+            entry["diff"], entry["ci95"] = None, None
+        out.append(entry)
+    return out
+
+
+def _fmt(x: float | None, digits: int = 3) -> str:
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def errors_markdown(name_a: str, name_b: str, rows: list[dict]) -> str:
+    lines = [
+        f"| over successes | {name_a} | {name_b} | B - A | 95 % bootstrap interval |",
+        "|---|---|---|---|---|",
+    ]
+    for r in rows:
+        ci = "-" if r["ci95"] is None else f"[{r['ci95'][0]:+.3f}, {r['ci95'][1]:+.3f}]"
+        diff = "-" if r["diff"] is None else f"{r['diff']:+.3f}"
+        lines.append(f"| {r['what']} | {_fmt(r['a'])} | {_fmt(r['b'])} | {diff} | {ci} |")
+    return "\n".join(lines) + "\n"
+
+
 def markdown(name_a: str, name_b: str, scenario: str, rows: list[dict]) -> str:
     lines = [
         f"### {scenario}: {name_a} against {name_b}",
@@ -194,6 +252,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scenario", action="append", help="only this scenario (repeatable); default: all shared")
     p.add_argument("--by-pose", action="store_true", help="also each (slot, start pose)'s successes")
     p.add_argument("--json", type=Path, help="also write the comparison here")
+    p.add_argument(
+        "--resamples", type=int, default=4000, help="bootstrap resamples for PE / OE (default 4000)"
+    )
+    p.add_argument("--bootstrap-seed", type=int, default=0, help="seed of the bootstrap (default 0)")
     args = p.parse_args(argv)
     try:
         name_a, a = load_pooled(args.a)
@@ -208,12 +270,15 @@ def main(argv: list[str] | None = None) -> int:
                 f"scenario(s) {missing or scenarios} not in both rows (A: {list(a)}, B: {list(b)})"
             )
         result = {s: compare_scenario(a[s], b[s], args.by_pose) for s in scenarios}
+        errors = {s: compare_errors(a[s], b[s], args.resamples, args.bootstrap_seed) for s in scenarios}
     except ValueError as exc:
         raise SystemExit(f"error: {exc}") from None
     for s, rows in result.items():
         print(markdown(name_a, name_b, s, rows))
+        print(errors_markdown(name_a, name_b, errors[s]))
     if args.json:
-        args.json.write_text(json.dumps({"a": args.a, "b": args.b, "scenarios": result}, indent=1))
+        payload = {"a": args.a, "b": args.b, "scenarios": result, "errors": errors}
+        args.json.write_text(json.dumps(payload, indent=1))
     return 0
 
 
