@@ -218,8 +218,9 @@ def compare_errors(a: dict, b: dict, resamples: int = 4000, seed: int = 0) -> li
     return out
 
 
-def _fmt(x: float | None, digits: int = 3) -> str:
-    return "-" if x is None else f"{x:.{digits}f}"
+def _fmt(x: float | None, sign: str = "") -> str:
+    """Three decimals (``sign="+"``: signed), or "-" for a missing figure."""
+    return "-" if x is None else f"{x:{sign}.3f}"
 
 
 def errors_markdown(name_a: str, name_b: str, rows: list[dict]) -> str:
@@ -228,9 +229,8 @@ def errors_markdown(name_a: str, name_b: str, rows: list[dict]) -> str:
         "|---|---|---|---|---|",
     ]
     for r in rows:
-        ci = "-" if r["ci95"] is None else f"[{r['ci95'][0]:+.3f}, {r['ci95'][1]:+.3f}]"
-        diff = "-" if r["diff"] is None else f"{r['diff']:+.3f}"
-        lines.append(f"| {r['what']} | {_fmt(r['a'])} | {_fmt(r['b'])} | {diff} | {ci} |")
+        ci = "-" if r["ci95"] is None else f"[{_fmt(r['ci95'][0], '+')}, {_fmt(r['ci95'][1], '+')}]"
+        lines.append(f"| {r['what']} | {_fmt(r['a'])} | {_fmt(r['b'])} | {_fmt(r['diff'], '+')} | {ci} |")
     return "\n".join(lines) + "\n"
 
 
