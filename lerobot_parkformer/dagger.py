@@ -16,7 +16,11 @@ The recorder (``parking-dataset record --dagger CHECKPOINT``) drives each episod
   the pull-away, instead of being broken within a step or two by the random share;
 - the expert follows its plan with its lateral and heading feedback; once the car is further off than the
   tracker's deviation limits the label is a full brake, and at a standstill the expert re-plans from where the car
-  is (up to :data:`DAGGER_MAX_REPLANS` times an episode), so the labels show how to recover.
+  is (up to :data:`DAGGER_MAX_REPLANS` times an episode), so the labels show how to recover;
+- with ``replan_while_moving`` the expert re-plans at once, on the move (up to :data:`DAGGER_MAX_REPLANS_MOVING`),
+  and its labels drive on along the new path when the car rolls in its first segment's direction: a drifting
+  policy's frames are no longer labelled full brakes until the car stands, which near the slot also end the episode
+  where the car happens to stop (``docs/benchmark.md``, session 24).
 
 The mixing draw has its own generator seeded by the episode seed, and the policy runs on one CPU thread in
 inference mode, so the same seed and checkpoint give the same episode.
@@ -37,6 +41,9 @@ from gym_parking.expert.expert import ExpertConfig, ParkingExpert, with_opening_
 DAGGER_MAX_REPLANS = 12
 """Re-plans the labelling expert may make per episode (the expert's own episodes allow 4): a drifting policy needs
 a fresh plan after every large deviation."""
+DAGGER_MAX_REPLANS_MOVING = 24
+"""... with ``replan_while_moving``: a re-plan no longer waits for the car to stop, so a policy that drifts again
+after each fresh plan uses them up faster (the DAgger street round of session 24 used at most 6 stopping ones)."""
 MIXING_SEED = 0xDA66E
 """Second word of the mixing generator's seed (the first is the episode seed)."""
 
@@ -54,6 +61,9 @@ class DaggerDriver:
             seconds and the expert's label is a throttle, the expert's labels are executed for the next
             ``takeover_steps`` steps (None: off).
         takeover_steps: length of such a takeover, steps (10 = 1 s).
+        expert_opening_margin: the labelling expert's street plans hold this clearance over their opening, m
+            (``gym_parking.expert.with_opening_margin``; None: its usual margins).
+        replan_while_moving: the labelling expert re-plans on the move (``ExpertConfig.replan_while_moving``).
     """
 
     def __init__(
@@ -64,6 +74,7 @@ class DaggerDriver:
         stall_takeover_s: float | None = None,
         takeover_steps: int = 10,
         expert_opening_margin: float | None = None,
+        replan_while_moving: bool = False,
     ) -> None:
         import torch
 
@@ -82,7 +93,11 @@ class DaggerDriver:
             )
         # Recorder workers share the cores; one thread each is also what makes inference reproducible.
         torch.set_num_threads(1)
-        expert_config = replace(ExpertConfig(), max_replans=DAGGER_MAX_REPLANS)
+        expert_config = replace(
+            ExpertConfig(),
+            max_replans=DAGGER_MAX_REPLANS_MOVING if replan_while_moving else DAGGER_MAX_REPLANS,
+            replan_while_moving=replan_while_moving,
+        )
         if expert_opening_margin is not None:
             expert_config = with_opening_margin(expert_config, expert_opening_margin)
         self.expert = ParkingExpert(expert_config, snap=DEFAULT_ACTION_BINS)

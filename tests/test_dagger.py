@@ -181,3 +181,24 @@ def test_combine_refuses_bad_sources(two_datasets, tmp_path: Path, capsys) -> No
     # The CLI names the problem and exits non-zero.
     code = dataset_cli(["combine", "--root", str(tmp_path / "y"), "--repo-id", "t/y", "--sources", str(a)])
     assert code != 0 and "at least two" in capsys.readouterr().err
+
+
+def test_replan_moving_reaches_the_labelling_expert_and_keeps_episodes_deterministic() -> None:
+    """``--dagger-replan-moving`` sets the labeller's ``replan_while_moving`` (with its own re-plan budget); the
+    same seed still gives the same episode, and without the option the labeller is the one of earlier rounds."""
+    from lerobot_parkformer.dagger import DAGGER_MAX_REPLANS, DAGGER_MAX_REPLANS_MOVING
+
+    settings = dataclasses.replace(_settings(0.0), dagger_replan_moving=True)
+    driver = make_driver(
+        settings.driver, settings.dagger_policy, 0.0, replan_while_moving=settings.dagger_replan_moving
+    )
+    assert driver.expert.config.replan_while_moving
+    assert driver.expert.config.max_replans == DAGGER_MAX_REPLANS_MOVING
+    plain = make_driver(settings.driver, settings.dagger_policy, 0.0)
+    assert (
+        not plain.expert.config.replan_while_moving and plain.expert.config.max_replans == DAGGER_MAX_REPLANS
+    )
+    a, _ = _episode(settings, seed=5, driver=driver)
+    b, _ = _episode(settings, seed=5, driver=driver)
+    for key in (OBS_STATE, ACTION, "observation.goal"):
+        assert np.array_equal(_stack(a, key), _stack(b, key)), key

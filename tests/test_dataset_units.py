@@ -92,6 +92,16 @@ def test_settings_roundtrip_and_fingerprint() -> None:
     for bad in (0.0, -0.3, math.nan):
         with pytest.raises(ValueError, match="expert_opening_margin"):
             RecordSettings(expert_opening_margin=bad)
+    # And the DAgger labeller's re-plans on the move (only with the dagger driver).
+    assert "dagger_replan_moving" not in s.to_dict()
+    moving = RecordSettings(episodes=6, driver="dagger", dagger_policy="/ckpt", dagger_replan_moving=True)
+    assert RecordSettings.from_dict(moving.to_dict()) == moving
+    assert (
+        moving.fingerprint()
+        != RecordSettings(episodes=6, driver="dagger", dagger_policy="/ckpt").fingerprint()
+    )
+    with pytest.raises(ValueError, match="dagger_replan_moving"):
+        RecordSettings(dagger_replan_moving=True)
 
 
 def test_cli_parses_the_start_options() -> None:
@@ -107,6 +117,8 @@ def test_cli_parses_the_start_options() -> None:
             parser.parse_args(["record", *bad])
     assert parser.parse_args(["record"]).expert_opening_margin is None
     assert parser.parse_args(["record", "--expert-opening-margin", "0.5"]).expert_opening_margin == 0.5
+    assert not parser.parse_args(["record"]).dagger_replan_moving
+    assert parser.parse_args(["record", "--dagger-replan-moving"]).dagger_replan_moving
 
 
 def test_expert_driver_takes_the_opening_margin() -> None:
@@ -123,6 +135,8 @@ def test_expert_driver_takes_the_opening_margin() -> None:
         make_driver("expert", expert_opening_margin=0.1)  # not above the street planner's own margin
     with pytest.raises(ValueError, match="expert_opening_margin"):
         make_driver("tests.some_module:factory", expert_opening_margin=0.5)
+    with pytest.raises(ValueError, match="replan_while_moving"):
+        make_driver("expert", replan_while_moving=True)
 
 
 def test_manifest_refuses_other_settings(tmp_path) -> None:

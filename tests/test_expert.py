@@ -608,3 +608,126 @@ def test_expert_label_brakes_when_a_driver_drives_on_past_its_gear_change(scenar
     assert _drive_on_past_the_first_gear_change(scenario, True) > 0, "no gear change to drive on past"
     with pytest.raises(AssertionError, match="other gear"):
         _drive_on_past_the_first_gear_change(scenario, False)
+
+
+def test_flying_start_follows_a_fresh_path_on_the_move_only_in_its_direction() -> None:
+    """A tracker on a path planned from a moving car (``flying_start``) drives on when the car rolls along the
+    first segment in its gear; rolling the other way, or without a flying start, it brakes at the segment start."""
+    from gym_parking.expert.controller import TRACKER_REASONS, PathTracker
+    from gym_parking.expert.geometry import Primitive, sample_primitives
+
+    p = VehicleParams()
+    forward = sample_primitives((0.0, 0.0, 0.0), [Primitive(0.0, 1, 5.0), Primitive(0.0, -1, 2.0)])
+    on_the_move = PathTracker(forward, p, flying_start=True).step((0.0, 0.0, 0.0), 1.0, 0.0, 0)
+    assert on_the_move.reason == "track" and on_the_move.pedal > -1.0 and not on_the_move.reverse
+    standing_start = PathTracker(forward, p).step((0.0, 0.0, 0.0), 1.0, 0.0, 0)
+    assert standing_start.reason == "start" and standing_start.pedal == -1.0
+    # Rolling backwards in reverse gear onto a path that starts forward: brake first, even with a flying start.
+    against = PathTracker(forward, p, flying_start=True).step((0.0, 0.0, 0.0), -1.0, 0.0, 1)
+    assert against.reason == "start" and against.pedal == -1.0
+    # Only the first segment may start on the move.
+    tracker = PathTracker(forward, p, flying_start=True)
+    tracker.seg, tracker.idx, tracker.moving = 1, tracker.segments[1][0], False
+    x, y, yaw = forward.x[tracker.idx], forward.y[tracker.idx], forward.yaw[tracker.idx]
+    assert tracker.step((float(x), float(y), float(yaw)), -1.0, 0.0, 1).reason == "start"
+    assert {on_the_move.reason, standing_start.reason} <= set(TRACKER_REASONS)
+
+
+def test_expert_label_reasons_when_it_drives_alone() -> None:
+    """``last_reason`` names every label; the expert alone never brakes for a gear change on the move nor
+    strays off its limits, and its episode ends with the path driven."""
+    env = _env("parallel", max_pedestrians=0)
+    obs, _ = env.reset(seed=3)
+    expert = ParkingExpert(snap=True)
+    expert.reset(env)
+    reasons = []
+    for _ in range(400):
+        action = expert.act(obs)
+        reasons.append(expert.last_reason)
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
+    assert info["is_success"]
+    assert set(reasons) <= {"track", "start", "stop", "finished", "yield"}, set(reasons)
+    assert {"track", "stop"} <= set(reasons)
+
+
+def _steer_off_then_follow(seed: int, replan_while_moving: bool) -> list[tuple[float, str, int]]:
+    """Perpendicular episode where a driver steers against the expert's label on its first 30 moving steps (the
+    car leaves the path while it moves), then follows the expert; returns (pedal, reason, re-plans) per such step."""
+    from dataclasses import replace
+
+    from gym_parking.expert.expert import ExpertConfig
+
+    env = _env("perpendicular", max_pedestrians=0)
+    obs, _ = env.reset(seed=seed)
+    expert = ParkingExpert(replace(ExpertConfig(), replan_while_moving=replan_while_moving), snap=True)
+    expert.reset(env)
+    p = VehicleParams()
+    seen = []
+    for _ in range(400):
+        label = expert.act(obs)
+        speed, gear = float(obs["agent_pos"][0]), int(round(float(obs["agent_pos"][3])))
+        assert not (abs(speed) >= p.standstill_speed and (label[2] > 0.5) != (gear == 1)), (label, speed)
+        action = label
+        if abs(speed) >= p.standstill_speed and len(seen) < 30:
+            seen.append((float(label[0]), expert.last_reason, expert.replans))
+            action = np.array([label[0], 1.0 if label[1] < 0.5 else -1.0, label[2]], dtype=np.float32)
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
+    assert info["is_success"], info["termination"]
+    return seen
+
+
+@pytest.mark.parametrize("seed", [0, 2])
+def test_replan_while_moving_relabels_a_drift_off_the_path(seed: int) -> None:
+    """Off the deviation limits on the move, the old labeller brakes to a standstill and re-plans there; with
+    ``replan_while_moving`` the expert re-plans at once and labels driving on along the fresh path (it slows to
+    turn the wheel, never a full brake), and still never asks for the other gear at speed."""
+    old = _steer_off_then_follow(seed, False)
+    assert any(pedal == -1.0 and reason == "deviation" for pedal, reason, _ in old)
+    new = _steer_off_then_follow(seed, True)
+    assert not any(reason == "deviation" for _, reason, _ in new), new
+    assert not any(pedal == -1.0 for pedal, _, _ in new), new
+    assert new[-1][2] >= 2  # re-planned on the move, more than once
+
+
+def test_replan_while_moving_keeps_the_brake_when_the_fresh_path_starts_the_other_way() -> None:
+    """Driving on past a gear change, a fresh plan from the moving car starts the other way (back to the slot),
+    so the label stays a full brake in the engaged gear, as without the option."""
+    from dataclasses import replace
+
+    from gym_parking.expert.expert import ExpertConfig
+
+    env = _env("perpendicular", max_pedestrians=0)
+    obs, _ = env.reset(seed=3)
+    expert = ParkingExpert(replace(ExpertConfig(), replan_while_moving=True), snap=True)
+    expert.reset(env)
+    p = VehicleParams()
+    override, seen = 0, []
+    for _ in range(400):
+        label = expert.act(obs)
+        speed, gear = float(obs["agent_pos"][0]), int(round(float(obs["agent_pos"][3])))
+        if override == 0 and not seen and abs(speed) < p.standstill_speed and (label[2] > 0.5) != (gear == 1):
+            override, replans_before = 8, expert.replans
+        if override > 0:
+            if abs(speed) >= p.standstill_speed:
+                seen.append(
+                    (float(label[0]), float(label[2]), expert.last_reason, expert.replans - replans_before)
+                )
+            action = np.array([0.5, label[1], float(gear == 1)], dtype=np.float32)
+            override -= 1
+        else:
+            action = label
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
+    assert seen and info["is_success"]
+    # Forward gear engaged (0.0), braking; no re-plan was kept on the move.
+    assert all(
+        pedal == -1.0 and rev == 0.0 and reason == "shift" and n == 0 for pedal, rev, reason, n in seen
+    )

@@ -219,6 +219,12 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument(
         "--dagger-takeover-steps", type=int, default=10, help="length of a stall takeover, steps"
     )
+    rec.add_argument(
+        "--dagger-replan-moving",
+        action="store_true",
+        help="with --dagger: when the car leaves the expert's path, the labels re-plan from where it is on the move "
+        "instead of braking to a standstill first (default off: the labels of the DAgger sets of sessions 11-24)",
+    )
     rec.add_argument("--driver", default="expert", help=argparse.SUPPRESS)  # 'module:callable', for tests
     rec.add_argument(
         "--overwrite", action="store_true", help="replace an existing dataset and discard interrupted shards"
@@ -298,6 +304,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
         dagger_expert_share=args.dagger_expert_share,
         dagger_stall_takeover_s=args.dagger_stall_takeover,
         dagger_takeover_steps=args.dagger_takeover_steps,
+        dagger_replan_moving=args.dagger_replan_moving,
         lane_end_prob=args.lane_end_prob,
         start_distance=args.start_distance,
         start_side=args.start_side,
@@ -317,6 +324,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
             settings.dagger_stall_takeover_s,
             settings.dagger_takeover_steps,
             settings.expert_opening_margin,
+            settings.dagger_replan_moving,
         )  # fail before starting workers when the expert is missing
     except (ExpertUnavailableError, FileNotFoundError, ValueError) as err:
         print(f"error: {err}", file=sys.stderr)

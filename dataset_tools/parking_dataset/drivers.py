@@ -27,12 +27,16 @@ def make_driver(
     stall_takeover_s: float | None = None,
     takeover_steps: int = 10,
     expert_opening_margin: float | None = None,
+    replan_while_moving: bool = False,
 ) -> Driver:
     """Build the driver called ``name``: ``expert``, ``dagger`` (``policy_path`` drives, the expert labels; see
     ``lerobot_parkformer.dagger``) or ``package.module:callable`` (a class or factory). ``expert_opening_margin``:
-    the expert's street plans hold their opening to this clearance (``gym_parking.expert.with_opening_margin``)."""
+    the expert's street plans hold their opening to this clearance (``gym_parking.expert.with_opening_margin``).
+    ``replan_while_moving``: dagger only, the labelling expert re-plans on the move (``ExpertConfig``)."""
     if expert_opening_margin is not None and name not in (DAGGER, EXPERT):
         raise ValueError(f"expert_opening_margin applies to the expert and dagger drivers, not {name!r}")
+    if replan_while_moving and name != DAGGER:
+        raise ValueError(f"replan_while_moving applies to the dagger driver, not {name!r}")
     if name == DAGGER:
         if policy_path is None:
             raise ValueError("The dagger driver needs the policy checkpoint that drives (--dagger PATH)")
@@ -44,6 +48,7 @@ def make_driver(
             stall_takeover_s=stall_takeover_s,
             takeover_steps=takeover_steps,
             expert_opening_margin=expert_opening_margin,
+            replan_while_moving=replan_while_moving,
         )
     if name == EXPERT:
         try:

@@ -35,6 +35,7 @@ _LATER_FIELDS: dict[str, Any] = {
     "start_distance": list(START_DISTANCE),
     "start_side": "any",
     "expert_opening_margin": None,
+    "dagger_replan_moving": False,
 }
 """Settings added after the first recordings, with the defaults at which ``to_dict`` leaves them out."""
 
@@ -113,6 +114,9 @@ class RecordSettings:
     long while the expert would pull away (``lerobot_parkformer.dagger``); None: off."""
     dagger_takeover_steps: int = 10
     """Length of a stall takeover, steps."""
+    dagger_replan_moving: bool = False
+    """With ``driver="dagger"``: the labelling expert re-plans on the move when the car leaves its tracker's
+    deviation limits (``ExpertConfig.replan_while_moving``) instead of labelling full brakes until it stands."""
     lane_end_prob: float = 0.0
     """Street only: probability that a planter closes the parking lane right beside the target slot, ahead of it or
     behind it (a fair coin; ``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end
@@ -165,6 +169,8 @@ class RecordSettings:
                 "dagger_stall_takeover_s needs the dagger driver and a positive number of seconds, got "
                 f"{self.dagger_stall_takeover_s}"
             )
+        if self.dagger_replan_moving and self.driver != "dagger":
+            raise ValueError("dagger_replan_moving needs the dagger driver (--dagger CHECKPOINT)")
         if self.dagger_takeover_steps < 1:
             raise ValueError(f"dagger_takeover_steps must be >= 1, got {self.dagger_takeover_steps}")
         if self.max_steps is not None and self.max_steps < 2:
@@ -178,8 +184,8 @@ class RecordSettings:
         return {s: n + (1 if i < k else 0) for i, s in enumerate(self.scenarios)}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance``, ``start_side`` and
-        ``expert_opening_margin`` are left out at their defaults so that the fingerprints of recordings made before
+        """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance``, ``start_side``,
+        ``expert_opening_margin`` and ``dagger_replan_moving`` are left out at their defaults so that the fingerprints of recordings made before
         they existed stay valid (an interrupted one still resumes)."""
         data = json.loads(json.dumps(asdict(self)))
         for key, default in _LATER_FIELDS.items():

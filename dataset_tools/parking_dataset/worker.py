@@ -149,6 +149,7 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
         settings.dagger_stall_takeover_s,
         settings.dagger_takeover_steps,
         settings.expert_opening_margin,
+        settings.dagger_replan_moving,
     )
     envs: dict[str, ParkingEnv] = {}
     kept: list[dict[str, Any]] = []

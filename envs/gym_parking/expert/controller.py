@@ -133,13 +133,32 @@ class TrackerOutput:
     """The whole path is driven and the car is stopped at its end."""
     replan: bool
     """The car strayed from the path: stop and plan again."""
+    reason: str = "track"
+    """Why this control, one of :data:`TRACKER_REASONS` (a probe of the labels; the controls do not depend on it)."""
+
+
+TRACKER_REASONS = ("track", "start", "stop", "deviation", "finished")
+"""``TrackerOutput.reason``: following the speed profile; waiting at a segment start (gear, wheel); braking to
+the stop at a segment end; off the deviation limits (brake, re-plan); the path is driven."""
 
 
 class PathTracker:
-    """Stateful follower of one ``SampledPath`` (rear-axle poses)."""
+    """Stateful follower of one ``SampledPath`` (rear-axle poses).
 
-    def __init__(self, path: SampledPath, params: VehicleParams, config: TrackerConfig | None = None) -> None:
+    ``flying_start``: the path was planned from where a moving car is (a re-plan while moving): its first segment
+    starts without a stop when the car already rolls in that segment's direction in its gear (turning the wheel
+    on the move at creep speed if needed). Otherwise every segment starts from a standstill.
+    """
+
+    def __init__(
+        self,
+        path: SampledPath,
+        params: VehicleParams,
+        config: TrackerConfig | None = None,
+        flying_start: bool = False,
+    ) -> None:
         self.path = path
+        self.flying_start = flying_start
         self.params = params
         self.cfg = config or TrackerConfig()
         self.segments = gear_segments(path)
@@ -213,7 +232,7 @@ class PathTracker:
         """
         p, cfg, path = self.params, self.cfg, self.path
         if self.finished:
-            return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, True, False)
+            return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, True, False, "finished")
         a, b = self.segments[self.seg]
         d = int(path.direction[a])
         want_reverse = d < 0
@@ -230,7 +249,7 @@ class PathTracker:
         e_th = float(wrap_angle(yaw - pyaw))
         standing = abs(speed) < p.standstill_speed
         if abs(e) > cfg.deviation_limit or abs(e_th) > cfg.heading_deviation_limit:
-            return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, False, True)
+            return TrackerOutput(-1.0, steer / p.max_steer, gear == 1, False, True, "deviation")
 
         # Steering: feed-forward curvature a little ahead (the wheel lags), plus feedback on the errors.
         s = path.s
@@ -259,12 +278,20 @@ class PathTracker:
             )
             # With shift_and_go the gear this step requests engages before the pedal acts (the car is standing).
             in_gear = (gear == 1) == want_reverse or cfg.shift_and_go
-            if standing and in_gear and (aligned or rolling):
+            # A flying start needs the engaged gear itself: the car cannot shift while it moves.
+            flying = (
+                self.flying_start
+                and self.seg == 0
+                and not standing
+                and (gear == 1) == want_reverse
+                and speed * d > 0
+            )
+            if (standing and in_gear and (aligned or rolling)) or flying:
                 self.moving = True
                 self.aligning = not aligned
                 self.align_time = 0.0
             else:
-                return TrackerOutput(-1.0, target / p.max_steer, want_reverse, False, False)
+                return TrackerOutput(-1.0, target / p.max_steer, want_reverse, False, False, "start")
 
         if rem <= cfg.stop_tolerance:
             # End of the gear segment: brake to a stop, then move on to the next one.
@@ -280,11 +307,11 @@ class PathTracker:
                         return self.step(rear, speed, steer, gear, hurry)
                     nk = float(path.curvature[self.idx])
                     return TrackerOutput(
-                        -1.0, math.atan(p.wheelbase * nk) / p.max_steer, want_reverse, False, False
+                        -1.0, math.atan(p.wheelbase * nk) / p.max_steer, want_reverse, False, False, "stop"
                     )
                 self.finished = True
-                return TrackerOutput(-1.0, steer / p.max_steer, want_reverse, True, False)
-            return TrackerOutput(-1.0, steer_cmd, want_reverse, False, False)
+                return TrackerOutput(-1.0, steer / p.max_steer, want_reverse, True, False, "finished")
+            return TrackerOutput(-1.0, steer_cmd, want_reverse, False, False, "stop")
 
         v_now = speed * d  # speed in the wanted direction
         v_ref = float(self.profiles[self.seg][i - a])

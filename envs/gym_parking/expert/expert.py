@@ -26,7 +26,7 @@ import numpy as np
 
 from ..env import ParkingEnv, slot_errors
 from ..vehicle import VehicleParams, gear_change_pending, wrap_angle
-from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig
+from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig, gear_segments
 from .geometry import ClearanceMap, centre_to_rear
 from .planner import OPENING_LENGTH, GoalSpec, Planner, PlannerConfig, PlanResult
 
@@ -91,6 +91,16 @@ class ExpertConfig:
     """A gear change asked for while the car still moves becomes a full brake in the engaged gear
     (:func:`wrong_gear_to_brake`). The expert alone never asks for one, so this only changes labels of states a
     DAgger policy drove to; False gives the labels of DAgger sets recorded before session 18."""
+    replan_while_moving: bool = False
+    """When the moving car is off the tracker's deviation limits, or rolls against the gear of the plan's current
+    segment (a policy that drove on past a cusp), re-plan at once from where it is, and follow the new path without
+    a stop if its first segment goes the way the car rolls and is longer than its stopping distance
+    (``PathTracker(flying_start=True)``); otherwise brake to a standstill and re-plan there, as without it. The
+    expert driving alone never gets there, so this only changes labels of states a DAgger policy drove to: the
+    labels say what a fresh plan from the car's state would do, not what the old plan, which the policy cannot
+    see, wanted. False gives the labels of the DAgger sets of sessions 11-24."""
+    moving_replan_interval: int = 5
+    """... after a fresh path that starts the other way (or none), steps before the next try on the move."""
 
 
 def with_opening_margin(
@@ -168,6 +178,10 @@ class ParkingExpert:
         self.replans = 0
         self.holds = 0
         self.failed_plan = False
+        self._moving_replan_wait = 0
+        self.last_reason = ""
+        """Why the last action: a ``TrackerOutput.reason`` ("track", "start", "stop", "deviation", "finished"),
+        "yield" (held for a pedestrian), "shift" (a gear change asked for on the move, braked) or "no_plan"."""
 
     def planned_path_xy(self) -> np.ndarray | None:
         """(N, 2) world body-centre points of the path the expert is following now (for drawing), or None."""
@@ -209,6 +223,8 @@ class ParkingExpert:
         self.replans = 0
         self.holds = 0
         self.failed_plan = False
+        self._moving_replan_wait = 0
+        self.last_reason = ""
         self.tracker = None
         self.last_plan = None
         self._plan_from(centre_to_rear(e.x, e.y, e.yaw, self.params.rear_axle_offset))
@@ -217,6 +233,16 @@ class ParkingExpert:
 
     def _plan_from(self, rear: tuple[float, float, float]) -> bool:
         """Plan from a rear-axle pose with the attempts of this scenario; False if none finds a path."""
+        res = self._search(rear)
+        if res.path is None:
+            self.failed_plan = True
+            self.tracker = None
+            return False
+        self.tracker = PathTracker(res.path, self.params, self.config.tracker)
+        return True
+
+    def _search(self, rear: tuple[float, float, float]) -> PlanResult:
+        """The first path the scenario's planner attempts find from a rear-axle pose (timed into plan_time)."""
         t0 = time.perf_counter()
         for pc in self.planner_configs:
             res = Planner(self.cmap, self.params, pc).plan(rear, self.goal)
@@ -224,11 +250,27 @@ class ParkingExpert:
                 break
         self.plan_time += time.perf_counter() - t0
         self.last_plan = res
-        if res.path is None:
-            self.failed_plan = True
-            self.tracker = None
+        return res
+
+    def _replan_moving(self, rear: tuple[float, float, float], speed: float, gear: int) -> bool:
+        """Re-plan from where the moving car is (``ExpertConfig.replan_while_moving``) and keep the new path only
+        if its first gear segment goes the way the car rolls, in the engaged gear, and is longer than the car
+        needs to stop at the tracker's planned deceleration (the path is then followed without a stop). Otherwise
+        the current tracker stays (it brakes) and False is returned."""
+        res = self._search(rear)
+        path = res.path
+        if path is None:
             return False
-        self.tracker = PathTracker(res.path, self.params, self.config.tracker)
+        direction = int(path.direction[0])
+        a, b = gear_segments(path)[0]
+        stopping = speed * speed / (2.0 * self.config.tracker.decel)
+        if (
+            direction * speed <= 0
+            or (gear == 1) != (direction < 0)
+            or float(path.s[b] - path.s[a]) <= stopping
+        ):
+            return False
+        self.tracker = PathTracker(path, self.params, self.config.tracker, flying_start=True)
         return True
 
     # ------------------------------------------------------------------ acting
@@ -252,13 +294,31 @@ class ParkingExpert:
         rear = centre_to_rear(*centre, p.rear_axle_offset)
         tr = self.tracker
         if tr is None:
+            self.last_reason = "no_plan"
             return np.array([-1.0, steer / p.max_steer, float(gear)], dtype=np.float32)
         hurry = self._inside_success_box(centre)
         out = tr.step(rear, speed, steer, gear, hurry)
-        if out.replan and abs(speed) < p.standstill_speed and self.replans < self.config.max_replans:
+        standing = abs(speed) < p.standstill_speed
+        self._moving_replan_wait = 0 if standing else max(0, self._moving_replan_wait - 1)
+        if out.replan and standing and self.replans < self.config.max_replans:
             self.replans += 1
             if self._plan_from(rear):
                 out = self.tracker.step(rear, speed, steer, gear, hurry)
+        elif (
+            self.config.replan_while_moving
+            and not standing
+            and self._moving_replan_wait == 0
+            and self.replans < self.config.max_replans
+            and (out.replan or gear_change_pending(out.reverse, gear, speed, p))
+        ):
+            # Off the path, or rolling against the plan's gear (the label would brake to a standstill): plan
+            # afresh from here and follow the new path on the move if it starts the way the car rolls.
+            if self._replan_moving(rear, speed, gear):
+                self.replans += 1
+                out = self.tracker.step(rear, speed, steer, gear, hurry)
+            else:
+                # Brake as before; try again a little further on (or re-plan once the car stands).
+                self._moving_replan_wait = self.config.moving_replan_interval
         if out.done and self.tracker is tr and self.replans < self.config.max_replans:
             pe, oe = self._goal_errors(centre)
             if pe > self.config.correct_position:
@@ -279,17 +339,23 @@ class ParkingExpert:
         if self.tracker is None:
             # A re-plan found no path (the car is somewhere the planner cannot leave, e.g. after a policy drove it
             # there): stand still with the wheel where it is.
+            self.last_reason = "no_plan"
             return np.array([-1.0, steer / p.max_steer, float(gear)], dtype=np.float32)
         pedal = out.pedal
+        self.last_reason = out.reason
         if not self.tracker.finished:
             swept, times = self._swept(rear, speed)
             if self.guard.must_hold(obs["pedestrians"], centre, swept, times):
                 if pedal > -1.0 or abs(speed) >= p.standstill_speed:
                     self.holds += 1
                 pedal = -1.0
+                self.last_reason = "yield"
         action = (pedal, float(np.clip(out.steer, -1.0, 1.0)), 1.0 if out.reverse else 0.0)
         if self.config.brake_before_shift:
-            action = wrong_gear_to_brake(action, gear, speed, p)
+            braked = wrong_gear_to_brake(action, gear, speed, p)
+            if braked != action:
+                self.last_reason = "shift"
+            action = braked
         return np.array(action, dtype=np.float32)
 
     def _swept(self, rear: tuple[float, float, float], speed: float) -> tuple[np.ndarray, np.ndarray]:
