@@ -112,8 +112,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--seed", type=int, default=40000)
     parser.add_argument("--scenario", default="parallel", choices=("perpendicular", "parallel"))
-    parser.add_argument("--expert-share", type=float, default=0.3)
-    parser.add_argument("--expert-opening-margin", type=float, default=0.5)
+    parser.add_argument(
+        "--expert-share",
+        type=float,
+        default=0.3,
+        help="share of steps the expert drives (1.0: the expert alone)",
+    )
+    parser.add_argument(
+        "--expert-opening-margin",
+        type=float,
+        default=0.5,
+        help="the labeller's street opening margin, m (0.5: the default's street recipe)",
+    )
     parser.add_argument("--replan-moving", action="store_true", help="the labeller re-plans on the move")
     parser.add_argument("--json", default=None, help="also write the counts here")
     args = parser.parse_args(argv)
