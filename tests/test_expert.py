@@ -558,46 +558,47 @@ def test_wrong_gear_to_brake_only_touches_a_gear_change_asked_for_while_moving()
     assert wrong_gear_to_brake((0.4, 0.1, 1.0), 1, -moving, p) == (0.4, 0.1, 1.0)
 
 
-def _drive_on_past_the_first_gear_change(scenario: str, brake_before_shift: bool) -> int:
+def _drive_on_past_the_first_gear_change(
+    scenario: str, config: ExpertConfig, seed: int = 3
+) -> tuple[list[tuple[float, float, int, str, int]], dict]:
     """A DAgger-like driver that keeps driving where the expert shifts (8 steps of throttle in the engaged gear),
-    then follows the expert. Asserts the labels never ask for the other gear at speed and that those 8 steps are
-    labelled a full brake in the engaged gear; returns how many moving frames were checked."""
-    from dataclasses import replace
-
-    from gym_parking.expert.expert import ExpertConfig
-
+    then follows the expert. Asserts the labels never ask for the other gear at speed; returns the moving frames
+    of those 8 steps as (pedal, reverse label, engaged gear, reason, re-plans since the drive-on began) and the
+    final info."""
     env = _env(scenario, max_pedestrians=0)
-    obs, _ = env.reset(seed=3)
-    expert = ParkingExpert(replace(ExpertConfig(), brake_before_shift=brake_before_shift), snap=True)
+    obs, _ = env.reset(seed=seed)
+    expert = ParkingExpert(config, snap=True)
     expert.reset(env)
     p = VehicleParams()
-    override = 0
-    checked = 0
+    override, seen, replans_before = 0, [], 0
     for _ in range(400):
         label = expert.act(obs)
         speed, gear = float(obs["agent_pos"][0]), int(round(float(obs["agent_pos"][3])))
         if abs(speed) >= p.standstill_speed and (label[2] > 0.5) != (gear == 1):
             raise AssertionError(f"label {label} asks for the other gear at speed {speed:.2f} m/s")
-        if (
-            override == 0
-            and checked == 0
-            and abs(speed) < p.standstill_speed
-            and (label[2] > 0.5) != (gear == 1)
-        ):
-            override = 8  # the expert shifts here: drive on in the engaged gear for 8 steps instead
+        if override == 0 and not seen and abs(speed) < p.standstill_speed and (label[2] > 0.5) != (gear == 1):
+            # The expert shifts here: drive on in the engaged gear for 8 steps instead.
+            override, replans_before = 8, expert.replans
         if override > 0:
             if abs(speed) >= p.standstill_speed:
-                assert label[0] == -1.0 and label[2] == float(gear == 1), (label, speed, gear)
-                checked += 1
+                seen.append(
+                    (
+                        float(label[0]),
+                        float(label[2]),
+                        gear,
+                        expert.last_reason,
+                        expert.replans - replans_before,
+                    )
+                )
             action = np.array([0.5, label[1], float(gear == 1)], dtype=np.float32)
             override -= 1
         else:
             action = label
-        obs, _, terminated, truncated, _ = env.step(action)
+        obs, _, terminated, truncated, info = env.step(action)
         if terminated or truncated:
             break
     env.close()
-    return checked
+    return seen, info
 
 
 @pytest.mark.parametrize("scenario", ["perpendicular", "parallel"])
@@ -605,9 +606,11 @@ def test_expert_label_brakes_when_a_driver_drives_on_past_its_gear_change(scenar
     """The expert's labels on the frames after a gear change a policy drove on past ask for a full brake in the
     engaged gear, never for a throttle in a gear that cannot engage while moving; with ``brake_before_shift``
     off (the labels before session 18) they do."""
-    assert _drive_on_past_the_first_gear_change(scenario, True) > 0, "no gear change to drive on past"
+    seen, _ = _drive_on_past_the_first_gear_change(scenario, ExpertConfig())
+    assert seen, "no gear change to drive on past"
+    assert all(pedal == -1.0 and rev == float(gear == 1) for pedal, rev, gear, _, _ in seen), seen
     with pytest.raises(AssertionError, match="other gear"):
-        _drive_on_past_the_first_gear_change(scenario, False)
+        _drive_on_past_the_first_gear_change(scenario, replace(ExpertConfig(), brake_before_shift=False))
 
 
 def test_flying_start_follows_a_fresh_path_on_the_move_only_in_its_direction() -> None:
@@ -656,10 +659,6 @@ def test_expert_label_reasons_when_it_drives_alone() -> None:
 def _steer_off_then_follow(seed: int, replan_while_moving: bool) -> list[tuple[float, str, int]]:
     """Perpendicular episode where a driver steers against the expert's label on its first 30 moving steps (the
     car leaves the path while it moves), then follows the expert; returns (pedal, reason, re-plans) per such step."""
-    from dataclasses import replace
-
-    from gym_parking.expert.expert import ExpertConfig
-
     env = _env("perpendicular", max_pedestrians=0)
     obs, _ = env.reset(seed=seed)
     expert = ParkingExpert(replace(ExpertConfig(), replan_while_moving=replan_while_moving), snap=True)
@@ -698,36 +697,11 @@ def test_replan_while_moving_relabels_a_drift_off_the_path(seed: int) -> None:
 def test_replan_while_moving_keeps_the_brake_when_the_fresh_path_starts_the_other_way() -> None:
     """Driving on past a gear change, a fresh plan from the moving car starts the other way (back to the slot),
     so the label stays a full brake in the engaged gear, as without the option."""
-    from dataclasses import replace
-
-    from gym_parking.expert.expert import ExpertConfig
-
-    env = _env("perpendicular", max_pedestrians=0)
-    obs, _ = env.reset(seed=3)
-    expert = ParkingExpert(replace(ExpertConfig(), replan_while_moving=True), snap=True)
-    expert.reset(env)
-    p = VehicleParams()
-    override, seen = 0, []
-    for _ in range(400):
-        label = expert.act(obs)
-        speed, gear = float(obs["agent_pos"][0]), int(round(float(obs["agent_pos"][3])))
-        if override == 0 and not seen and abs(speed) < p.standstill_speed and (label[2] > 0.5) != (gear == 1):
-            override, replans_before = 8, expert.replans
-        if override > 0:
-            if abs(speed) >= p.standstill_speed:
-                seen.append(
-                    (float(label[0]), float(label[2]), expert.last_reason, expert.replans - replans_before)
-                )
-            action = np.array([0.5, label[1], float(gear == 1)], dtype=np.float32)
-            override -= 1
-        else:
-            action = label
-        obs, _, terminated, truncated, info = env.step(action)
-        if terminated or truncated:
-            break
-    env.close()
+    seen, info = _drive_on_past_the_first_gear_change(
+        "perpendicular", replace(ExpertConfig(), replan_while_moving=True)
+    )
     assert seen and info["is_success"]
     # Forward gear engaged (0.0), braking; no re-plan was kept on the move.
     assert all(
-        pedal == -1.0 and rev == 0.0 and reason == "shift" and n == 0 for pedal, rev, reason, n in seen
+        pedal == -1.0 and rev == 0.0 and reason == "shift" and n == 0 for pedal, rev, _, reason, n in seen
     )

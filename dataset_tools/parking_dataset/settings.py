@@ -116,7 +116,8 @@ class RecordSettings:
     """Length of a stall takeover, steps."""
     dagger_replan_moving: bool = False
     """With ``driver="dagger"``: the labelling expert re-plans on the move when the car leaves its tracker's
-    deviation limits (``ExpertConfig.replan_while_moving``) instead of labelling full brakes until it stands."""
+    deviation limits or rolls against its plan's gear (``ExpertConfig.replan_while_moving``) instead of labelling
+    full brakes until it stands."""
     lane_end_prob: float = 0.0
     """Street only: probability that a planter closes the parking lane right beside the target slot, ahead of it or
     behind it (a fair coin; ``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end
@@ -185,8 +186,8 @@ class RecordSettings:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance``, ``start_side``,
-        ``expert_opening_margin`` and ``dagger_replan_moving`` are left out at their defaults so that the fingerprints of recordings made before
-        they existed stay valid (an interrupted one still resumes)."""
+        ``expert_opening_margin`` and ``dagger_replan_moving`` are left out at their defaults so that the
+        fingerprints of recordings made before they existed stay valid (an interrupted one still resumes)."""
         data = json.loads(json.dumps(asdict(self)))
         for key, default in _LATER_FIELDS.items():
             if data[key] == default:

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..env import ParkingEnv, slot_errors
 from ..vehicle import VehicleParams, gear_change_pending, wrap_angle
-from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig, gear_segments
+from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig
 from .geometry import ClearanceMap, centre_to_rear
 from .planner import OPENING_LENGTH, GoalSpec, Planner, PlannerConfig, PlanResult
 
@@ -180,8 +180,8 @@ class ParkingExpert:
         self.failed_plan = False
         self._moving_replan_wait = 0
         self.last_reason = ""
-        """Why the last action: a ``TrackerOutput.reason`` ("track", "start", "stop", "deviation", "finished"),
-        "yield" (held for a pedestrian), "shift" (a gear change asked for on the move, braked) or "no_plan"."""
+        """Why the last action: one of ``controller.TRACKER_REASONS``, "yield" (held for a pedestrian), "shift" (a
+        gear change asked for on the move, braked) or "no_plan"."""
 
     def planned_path_xy(self) -> np.ndarray | None:
         """(N, 2) world body-centre points of the path the expert is following now (for drawing), or None."""
@@ -261,8 +261,9 @@ class ParkingExpert:
         path = res.path
         if path is None:
             return False
+        tracker = PathTracker(path, self.params, self.config.tracker, flying_start=True)
         direction = int(path.direction[0])
-        a, b = gear_segments(path)[0]
+        a, b = tracker.segments[0]
         stopping = speed * speed / (2.0 * self.config.tracker.decel)
         if (
             direction * speed <= 0
@@ -270,7 +271,7 @@ class ParkingExpert:
             or float(path.s[b] - path.s[a]) <= stopping
         ):
             return False
-        self.tracker = PathTracker(path, self.params, self.config.tracker, flying_start=True)
+        self.tracker = tracker
         return True
 
     # ------------------------------------------------------------------ acting
