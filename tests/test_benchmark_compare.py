@@ -7,6 +7,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from lerobot_parkformer.benchmark import compare as C
@@ -91,7 +92,16 @@ def test_compare_counts_each_event_per_group(tmp_path: Path) -> None:
     # The CLI prints the same table.
     assert C.main([str(a), f"{b}:b", "--by-pose", "--json", str(tmp_path / "cmp.json")]) == 0
     saved = json.loads((tmp_path / "cmp.json").read_text())
-    assert saved["scenarios"]["parallel"][0] == {"what": "SR", "a": 4, "b": 5, "n": 8, "p": rows["SR"]["p"]}
+    assert saved["scenarios"]["parallel"][0] == {
+        "what": "SR",
+        "a": 4,
+        "b": 5,
+        "n": 8,
+        "p": rows["SR"]["p"],
+        "p_cells": rows["SR"]["p_cells"],
+    }
+    # The cell test is given for the headline rates only.
+    assert rows["slot 1"]["p_cells"] is None and rows["collision with obstacle"]["p_cells"] is None
 
 
 def test_compare_refuses_rows_that_do_not_pair_up(tmp_path: Path) -> None:
@@ -181,3 +191,64 @@ def test_compare_errors_bootstraps_the_difference_over_successes(tmp_path: Path)
     )
     saved = json.loads((tmp_path / "cmp.json").read_text())
     assert saved["errors"]["parallel"][0]["ci95"] == pytest.approx(C.compare_errors(a, b)[0]["ci95"])
+
+
+def _cells_table(path: Path, row: str, wins: dict[tuple[int, int], int], reps: int = 8) -> dict:
+    """A parallel table whose (slot, pose) cells park ``wins[cell]`` of ``reps`` repetitions; the rest time out."""
+    runs = [
+        _run(slot, pose, rep, "success" if rep < k else "timeout")
+        for (slot, pose), k in wins.items()
+        for rep in range(reps)
+    ]
+    path.write_text(
+        json.dumps(
+            {"scenarios": {"parallel": {"protocol": {"digest": "abc"}, "rows": {row: {"runs": runs}}}}}
+        )
+    )
+    return C.load_row(str(path))[1]["parallel"]
+
+
+def test_cell_test_counts_cells_not_runs(tmp_path: Path) -> None:
+    # Four cells that A never parks and B always parks, twelve both park: Fisher over the 128 runs calls it
+    # overwhelming, but only 4 cells differ, and 2 of the 16 sign patterns are as extreme: p = 1/8.
+    cells = [(slot, pose) for slot in (1, 3) for pose in range(8)]
+    a = _cells_table(tmp_path / "a.json", "a", {c: (0 if i < 4 else 8) for i, c in enumerate(cells)})
+    b = _cells_table(tmp_path / "b.json", "b", {c: 8 for c in cells})
+    rows = {r["what"]: r for r in C.compare_scenario(a, b)}
+    assert (rows["SR"]["a"], rows["SR"]["b"], rows["SR"]["n"]) == (96, 128, 128)
+    assert rows["SR"]["p"] < 1e-9
+    assert rows["SR"]["p_cells"] == pytest.approx(2 / 16)
+    assert rows["TR"]["p_cells"] == pytest.approx(2 / 16)  # the timeouts are the same cells' complement
+    assert rows["CR"]["p_cells"] == 1.0  # no collision on either side
+    # A row against itself: p = 1 for every headline rate.
+    assert all(r["p_cells"] == 1.0 for r in C.compare_scenario(a, a) if r["p_cells"] is not None)
+    # Cells that differ both ways cancel: +8 in two cells, -8 in two cells -> the sum is 0, p = 1.
+    mixed = _cells_table(
+        tmp_path / "m.json", "m", {c: (8 if i < 2 else 0 if i < 4 else 8) for i, c in enumerate(cells)}
+    )
+    flipped = _cells_table(tmp_path / "f.json", "f", {c: (0 if i < 2 else 8) for i, c in enumerate(cells)})
+    assert {r["what"]: r for r in C.compare_scenario(mixed, flipped)}["SR"]["p_cells"] == 1.0
+    # The same number of runs spread over other cells does not pair up cell by cell: refused, naming the cells.
+    lopsided = _cells_table(tmp_path / "l.json", "l", {(1, 0): 8, (1, 1): 8}, reps=8)
+    one_cell = _cells_table(tmp_path / "o.json", "o", {(1, 0): 16}, reps=16)
+    with pytest.raises(ValueError, match="different numbers of runs"):
+        C.compare_scenario(lopsided, one_cell)
+
+
+def test_sign_flip_exact_and_sampled_agree() -> None:
+    rng = np.random.default_rng(5)
+    diffs = rng.integers(-3, 6, size=C.EXACT_CELLS)  # at the exact limit
+    exact = C.sign_flip_p(diffs)
+    # The exact p against a large sample of random sign patterns drawn here.
+    d = diffs[diffs != 0]
+    signs = rng.choice(np.array([-1, 1]), size=(40000, d.size))
+    sampled = float((np.abs((signs * d).sum(axis=1)) >= abs(int(d.sum()))).mean())
+    assert exact == pytest.approx(sampled, abs=0.01)
+    # Above the limit the test samples, seeded: the same seed gives the same p, never zero; twice the cells
+    # with the same differences are stronger evidence (a smaller p).
+    many = np.concatenate([diffs, diffs])
+    p1, p2 = C.sign_flip_p(many, resamples=5000, seed=1), C.sign_flip_p(many, resamples=5000, seed=1)
+    assert p1 == p2 and 0.0 < p1 < exact
+    assert C.sign_flip_p(np.zeros(7, dtype=np.int64)) == 1.0
+    with pytest.raises(ValueError, match="resamples"):
+        C.sign_flip_p(many, resamples=0)

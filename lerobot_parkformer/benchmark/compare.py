@@ -17,6 +17,17 @@ rows must have run the same protocol (the same protocol digest, so the same seed
 the file holds a single row. Nothing here corrects for the number of tests: a table of 20 p-values holds about one
 below 0.05 by chance, which is why the docs quote the headline rates first.
 
+The headline rates (SR, strict SR, CR, TR) also get a second p that respects how the protocol's runs are grouped
+and paired ("cell p"). Fisher's test treats the runs as independent and unpaired, and they are neither: the
+repetitions of one (slot, start pose) cell differ only in the pedestrians' seed, and a deterministic policy mostly
+parks all of them or none (clustered runs: Fisher's p too small); and both rows drive the same seeds, so a cell that
+is hard for one is mostly hard for the other (paired runs: Fisher's p too large). The cell test takes the cell as
+the unit and pairs the two rows cell by cell: the statistic is the sum over cells of B's count minus A's, and its
+null distribution is that of flipping the sign of each cell's difference at random (a paired sign-flip
+permutation test), exact over every sign pattern when at most ``EXACT_CELLS`` cells differ, otherwise
+``--cell-resamples`` random patterns (seeded by ``--bootstrap-seed``). Like Fisher's, it asks whether these two
+checkpoints differ on this protocol; neither knows how much a second training seed of the same recipe would move.
+
 Below the counts it prints the precision of the successes: PE (m) and OE (deg), each row's mean over its successful
 runs and the difference B - A with a 95 % percentile bootstrap interval (``--resamples`` resamples of each row's
 successes, drawn independently, seeded by ``--bootstrap-seed``): the paper's "target concat raises PE" is a claim
@@ -34,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .metrics import RunRecord, summarize
+from .metrics import STRICT_OVERLAP, RunRecord, record_overlap, summarize
 
 
 def fisher_exact_two_sided(k1: int, n1: int, k2: int, n2: int) -> float:
@@ -150,6 +161,60 @@ def _counts(runs: list[dict]) -> list[tuple[str, int, int]]:
     return out
 
 
+EXACT_CELLS = 20
+"""Up to this many cells with a nonzero difference the cell test enumerates all 2**n sign patterns."""
+
+_EVENTS = {
+    "SR": lambda r: r.success,
+    "strict SR": lambda r: r.success and record_overlap(r) >= STRICT_OVERLAP,
+    "CR": lambda r: r.collision,
+    "TR": lambda r: r.timeout,
+}
+"""The per-run indicator of each headline rate (the definitions of ``metrics.summarize``)."""
+
+
+def cell_differences(runs_a: list[dict], runs_b: list[dict], what: str) -> np.ndarray:
+    """Per (slot, start pose) cell: B's count of the event ``what`` minus A's, shape (cells,).
+
+    Raises ValueError when a cell holds a different number of runs on the two sides (they would not pair up).
+    """
+    indicator = _EVENTS[what]
+    counts: dict[tuple[int, int], list[int]] = defaultdict(lambda: [0, 0, 0, 0])  # k_a, n_a, k_b, n_b
+    for side, runs in ((0, runs_a), (2, runs_b)):
+        for d in runs:
+            r = RunRecord.from_dict(d)
+            cell = counts[(r.target_slot, r.start_pose_index)]
+            cell[side] += bool(indicator(r))
+            cell[side + 1] += 1
+    bad = [cell for cell, (_, n_a, _, n_b) in counts.items() if n_a != n_b]
+    if bad:
+        raise ValueError(f"cells {sorted(bad)[:5]} hold different numbers of runs on the two sides")
+    return np.array([k_b - k_a for k_a, _, k_b, _ in counts.values()], dtype=np.int64)
+
+
+def sign_flip_p(diffs: np.ndarray, resamples: int = 20000, seed: int = 0) -> float:
+    """Two-sided p of the paired sign-flip test of ``diffs`` (one difference per cell, shape (cells,)).
+
+    The statistic is ``|sum(diffs)|``; under the null (in each cell the two rows are exchangeable) every sign
+    pattern of the cells' differences is equally likely. Cells with no difference do not change the statistic and
+    are left out. Exact when at most ``EXACT_CELLS`` cells differ; otherwise ``resamples`` random patterns from
+    ``numpy.random.default_rng(seed)``, p = (1 + hits) / (1 + resamples) (never zero).
+    """
+    d = diffs[diffs != 0]
+    if d.size == 0:
+        return 1.0
+    observed = abs(int(d.sum()))
+    if d.size <= EXACT_CELLS:
+        patterns = (np.arange(2**d.size)[:, None] >> np.arange(d.size)) & 1  # (2**n, n) bits
+        sums = np.abs(((2 * patterns - 1) * d).sum(axis=1))
+        return float((sums >= observed).mean())
+    if resamples < 1:
+        raise ValueError(f"resamples must be >= 1, got {resamples}")
+    signs = np.random.default_rng(seed).choice(np.array([-1, 1]), size=(resamples, d.size))
+    hits = int((np.abs((signs * d).sum(axis=1)) >= observed).sum())
+    return (1 + hits) / (1 + resamples)
+
+
 def _display_order(what: str) -> tuple:
     """Headline rates, then collision kinds (alphabetical), then slots, then (slot, pose)s, numerically."""
     if what in _HEADLINE:
@@ -159,8 +224,13 @@ def _display_order(what: str) -> tuple:
     return (3 if " pose " in what else 2, tuple(int(t) for t in what.split() if t.isdigit()))
 
 
-def compare_scenario(a: dict, b: dict, by_pose: bool = False) -> list[dict]:
-    """Rows of the comparison of two ``load_row`` scenario entries: [{"what", "a", "b", "n", "p"}, ...].
+def compare_scenario(
+    a: dict, b: dict, by_pose: bool = False, resamples: int = 20000, seed: int = 0
+) -> list[dict]:
+    """Rows of the comparison of two ``load_row`` scenario entries: [{"what", "a", "b", "n", "p", "p_cells"}, ...].
+
+    ``p`` is Fisher's over runs; ``p_cells`` the cell test's (``sign_flip_p``) for the headline rates, ``None`` for
+    the other events (a slot's or a pose's runs are a handful of cells or one).
 
     Raises ValueError when the two rows ran different protocols (different seeds or run lists).
     """
@@ -179,7 +249,19 @@ def compare_scenario(a: dict, b: dict, by_pose: bool = False) -> list[dict]:
         if " pose " in what and not by_pose:
             continue
         x, y, size = ka.get(what, 0), kb.get(what, 0), sizes[what]
-        out.append({"what": what, "a": x, "b": y, "n": size, "p": fisher_exact_two_sided(x, size, y, size)})
+        p_cells = (
+            sign_flip_p(cell_differences(runs_a, runs_b, what), resamples, seed) if what in _EVENTS else None
+        )
+        out.append(
+            {
+                "what": what,
+                "a": x,
+                "b": y,
+                "n": size,
+                "p": fisher_exact_two_sided(x, size, y, size),
+                "p_cells": p_cells,
+            }
+        )
     return out
 
 
@@ -238,10 +320,14 @@ def markdown(name_a: str, name_b: str, scenario: str, rows: list[dict]) -> str:
     lines = [
         f"### {scenario}: {name_a} against {name_b}",
         "",
-        f"| runs counted | {name_a} | {name_b} | of | Fisher p (two-sided) |",
-        "|---|---|---|---|---|",
+        f"| runs counted | {name_a} | {name_b} | of | Fisher p (two-sided) | cell p (two-sided) |",
+        "|---|---|---|---|---|---|",
     ]
-    lines += [f"| {r['what']} | {r['a']} | {r['b']} | {r['n']} | {r['p']:.2g} |" for r in rows]
+    lines += [
+        f"| {r['what']} | {r['a']} | {r['b']} | {r['n']} | {r['p']:.2g} | "
+        f"{'-' if r.get('p_cells') is None else format(r['p_cells'], '.2g')} |"
+        for r in rows
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -255,7 +341,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--resamples", type=int, default=4000, help="bootstrap resamples for PE / OE (default 4000)"
     )
-    p.add_argument("--bootstrap-seed", type=int, default=0, help="seed of the bootstrap (default 0)")
+    p.add_argument(
+        "--cell-resamples",
+        type=int,
+        default=20000,
+        help=f"random sign patterns of the cell test when more than {EXACT_CELLS} cells differ (default 20000)",
+    )
+    p.add_argument(
+        "--bootstrap-seed", type=int, default=0, help="seed of the bootstrap and cell test (default 0)"
+    )
     args = p.parse_args(argv)
     try:
         name_a, a = load_pooled(args.a)
@@ -269,7 +363,10 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(
                 f"scenario(s) {missing or scenarios} not in both rows (A: {list(a)}, B: {list(b)})"
             )
-        result = {s: compare_scenario(a[s], b[s], args.by_pose) for s in scenarios}
+        result = {
+            s: compare_scenario(a[s], b[s], args.by_pose, args.cell_resamples, args.bootstrap_seed)
+            for s in scenarios
+        }
         errors = {s: compare_errors(a[s], b[s], args.resamples, args.bootstrap_seed) for s in scenarios}
     except ValueError as exc:
         raise SystemExit(f"error: {exc}") from None
