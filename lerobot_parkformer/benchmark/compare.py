@@ -45,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .metrics import STRICT_OVERLAP, RunRecord, record_overlap, summarize
+from .metrics import RunRecord, strict_success, summarize
 
 
 def fisher_exact_two_sided(k1: int, n1: int, k2: int, n2: int) -> float:
@@ -137,16 +137,23 @@ def load_pooled(spec: str) -> tuple[str, dict]:
     return POOL_SEPARATOR.join(names), out
 
 
-_HEADLINE = ("SR", "strict SR", "CR", "TR")
+_EVENTS = {
+    "SR": lambda r: r.success,
+    "strict SR": strict_success,
+    "CR": lambda r: r.collision,
+    "TR": lambda r: r.timeout,
+}
+"""The per-run indicator of each headline rate (the definitions ``metrics.summarize`` counts), for the cell test."""
+
+_HEADLINE = tuple(_EVENTS)
 
 
-def _counts(runs: list[dict]) -> list[tuple[str, int, int]]:
+def _counts(records: list[RunRecord]) -> list[tuple[str, int, int]]:
     """Per-run records -> [(event, runs with it, runs it is counted over), ...].
 
     The headline rates, collision kinds and per-slot successes are ``metrics.summarize``'s own counts (so they are
     those of the row's ``table.md``); the per-(slot, start pose) successes are added here.
     """
-    records = [RunRecord.from_dict(d) for d in runs]
     m = summarize(records)
     n = m["n_runs"]
     out = [
@@ -164,25 +171,16 @@ def _counts(runs: list[dict]) -> list[tuple[str, int, int]]:
 EXACT_CELLS = 20
 """Up to this many cells with a nonzero difference the cell test enumerates all 2**n sign patterns."""
 
-_EVENTS = {
-    "SR": lambda r: r.success,
-    "strict SR": lambda r: r.success and record_overlap(r) >= STRICT_OVERLAP,
-    "CR": lambda r: r.collision,
-    "TR": lambda r: r.timeout,
-}
-"""The per-run indicator of each headline rate (the definitions of ``metrics.summarize``)."""
 
-
-def cell_differences(runs_a: list[dict], runs_b: list[dict], what: str) -> np.ndarray:
-    """Per (slot, start pose) cell: B's count of the event ``what`` minus A's, shape (cells,).
+def cell_differences(records_a: list[RunRecord], records_b: list[RunRecord], what: str) -> np.ndarray:
+    """Per (slot, start pose) cell: B's count of the headline event ``what`` minus A's, shape (cells,).
 
     Raises ValueError when a cell holds a different number of runs on the two sides (they would not pair up).
     """
     indicator = _EVENTS[what]
     counts: dict[tuple[int, int], list[int]] = defaultdict(lambda: [0, 0, 0, 0])  # k_a, n_a, k_b, n_b
-    for side, runs in ((0, runs_a), (2, runs_b)):
-        for d in runs:
-            r = RunRecord.from_dict(d)
+    for side, records in ((0, records_a), (2, records_b)):
+        for r in records:
             cell = counts[(r.target_slot, r.start_pose_index)]
             cell[side] += bool(indicator(r))
             cell[side + 1] += 1
@@ -240,7 +238,9 @@ def compare_scenario(
     runs_a, runs_b = a["row"]["runs"], b["row"]["runs"]
     if len(runs_a) != len(runs_b):
         raise ValueError(f"the rows hold {len(runs_a)} and {len(runs_b)} runs of the same protocol")
-    ca, cb = _counts(runs_a), _counts(runs_b)
+    # Parsed once a side: the footprint overlaps of the strict rate are computed once and cached on the records.
+    records_a, records_b = ([RunRecord.from_dict(d) for d in runs] for runs in (runs_a, runs_b))
+    ca, cb = _counts(records_a), _counts(records_b)
     sizes = {what: n for what, _, n in ca + cb}
     ka, kb = {what: k for what, k, _ in ca}, {what: k for what, k, _ in cb}
     events = sorted(set(ka) | set(kb), key=_display_order)
@@ -250,7 +250,9 @@ def compare_scenario(
             continue
         x, y, size = ka.get(what, 0), kb.get(what, 0), sizes[what]
         p_cells = (
-            sign_flip_p(cell_differences(runs_a, runs_b, what), resamples, seed) if what in _EVENTS else None
+            sign_flip_p(cell_differences(records_a, records_b, what), resamples, seed)
+            if what in _EVENTS
+            else None
         )
         out.append(
             {

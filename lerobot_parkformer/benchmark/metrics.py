@@ -168,6 +168,11 @@ def record_overlap(r: RunRecord) -> float:
     return r.overlap
 
 
+def strict_success(r: RunRecord) -> bool:
+    """A success whose final footprint overlaps the slot's goal footprint by at least ``STRICT_OVERLAP``."""
+    return r.success and record_overlap(r) >= STRICT_OVERLAP
+
+
 # ---------------------------------------------------------------------------------------------- summary
 def summarize(records: list[RunRecord], batch_size: int | None = None) -> dict:
     """Metrics of one row on one scenario (see the module docstring)."""
@@ -176,7 +181,7 @@ def summarize(records: list[RunRecord], batch_size: int | None = None) -> dict:
     n_coll = sum(r.collision for r in records)
     n_to = sum(r.timeout for r in records)
     n_other = n - len(succ) - n_coll - n_to
-    strict = [r for r in succ if record_overlap(r) >= STRICT_OVERLAP]
+    strict = [r for r in succ if strict_success(r)]
     lat_all = [x for r in records for x in r.latency_ms]
     per_slot: dict[int, list[bool]] = defaultdict(list)
     for r in records:
