@@ -102,6 +102,24 @@ def test_settings_roundtrip_and_fingerprint() -> None:
     )
     with pytest.raises(ValueError, match="dagger_replan_moving"):
         RecordSettings(dagger_replan_moving=True)
+    # And the pedestrian-traffic option.
+    assert not {"min_pedestrians", "pedestrian_start_window_s", "pedestrian_crossing_share"} & set(
+        s.to_dict()
+    )
+    busy = RecordSettings(
+        episodes=6, min_pedestrians=3, pedestrian_start_window_s=6.0, pedestrian_crossing_share=0.9
+    )
+    assert RecordSettings.from_dict(busy.to_dict()) == busy
+    assert busy.fingerprint() != RecordSettings(episodes=6).fingerprint()
+    assert busy.pedestrian_traffic().min_count == 3
+    for bad, name in (
+        ({"min_pedestrians": 5}, "min_pedestrians"),
+        ({"min_pedestrians": -1}, "min_pedestrians"),
+        ({"pedestrian_start_window_s": 0.0}, "pedestrian_start_window_s"),
+        ({"pedestrian_crossing_share": 1.5}, "pedestrian_crossing_share"),
+    ):
+        with pytest.raises(ValueError, match=name):
+            RecordSettings(**bad)
 
 
 def test_cli_parses_the_start_options() -> None:
@@ -119,6 +137,22 @@ def test_cli_parses_the_start_options() -> None:
     assert parser.parse_args(["record", "--expert-opening-margin", "0.5"]).expert_opening_margin == 0.5
     assert not parser.parse_args(["record"]).dagger_replan_moving
     assert parser.parse_args(["record", "--dagger-replan-moving"]).dagger_replan_moving
+    busy = parser.parse_args(
+        [
+            "record",
+            "--min-pedestrians",
+            "3",
+            "--pedestrian-start-window",
+            "6",
+            "--pedestrian-crossing-share",
+            "0.9",
+        ]
+    )
+    assert (busy.min_pedestrians, busy.pedestrian_start_window, busy.pedestrian_crossing_share) == (
+        3,
+        6.0,
+        0.9,
+    )
 
 
 def test_expert_driver_takes_the_opening_margin() -> None:

@@ -11,7 +11,7 @@ import pytest
 import gym_parking
 from gym_parking.env import ParkingEnv, slot_errors
 from gym_parking.layout import PLANTER_COLOUR, LayoutOptions, make_scene, sample_start, split_slots
-from gym_parking.pedestrians import Pedestrian, PedestrianTracker, step_pedestrian
+from gym_parking.pedestrians import Pedestrian, PedestrianTracker, PedestrianTraffic, step_pedestrian
 from gym_parking.vehicle import FORWARD, REVERSE, VehicleParams, VehicleState, step_vehicle
 
 
@@ -385,3 +385,31 @@ def test_registered_ids_have_max_episode_steps() -> None:
     for gym_id in gym_parking.GYM_IDS.values():
         spec = gym.spec(gym_id)
         assert spec.max_episode_steps == gym_parking.MAX_EPISODE_STEPS
+
+
+def test_pedestrian_traffic_option() -> None:
+    # The default option is the world's: the same seed gives the same walkers as an env built without it.
+    plain = ParkingEnv(use_cameras=False, render_mode=None)
+    explicit = ParkingEnv(use_cameras=False, render_mode=None, pedestrian_traffic=PedestrianTraffic())
+    busy = ParkingEnv(
+        use_cameras=False,
+        render_mode=None,
+        pedestrian_traffic={"min_count": 3, "start_window_s": 5.0, "crossing_share": 1.0},
+    )
+    counts, busy_counts = [], []
+    for seed in range(40):
+        plain.reset(seed=seed)
+        explicit.reset(seed=seed)
+        busy.reset(seed=seed)
+        a = [(p.behaviour, p.start_time, *p.start, *p.end) for p in plain.pedestrians]
+        assert a == [(p.behaviour, p.start_time, *p.start, *p.end) for p in explicit.pedestrians]
+        counts.append(len(plain.pedestrians))
+        busy_counts.append(len(busy.pedestrians))
+        assert all(0.0 <= p.start_time <= 5.0 for p in busy.pedestrians)
+        # Every busy walker crosses (a crossing walker is "cross" or "pause", never "along").
+        assert all(p.behaviour != "along" for p in busy.pedestrians)
+    assert min(counts) == 0 and min(busy_counts) == 3 and max(busy_counts) == 4
+    with pytest.raises(ValueError, match="min_pedestrians"):
+        ParkingEnv(use_cameras=False, render_mode=None, pedestrian_traffic={"min_count": 5})
+    with pytest.raises(ValueError, match="pedestrian_crossing_share"):
+        ParkingEnv(use_cameras=False, render_mode=None, pedestrian_traffic={"crossing_share": -0.1})

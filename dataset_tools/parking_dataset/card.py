@@ -140,6 +140,17 @@ def _making_text(info: dict[str, Any]) -> str:
             "behind": ", the car past the slot",
         }[side]
         lane_ends += f"\n- start poses: {lo:g}-{hi:g} m from the slot centre{where} (training-time option)"
+    traffic = (
+        settings.get("min_pedestrians", 0),
+        settings.get("pedestrian_start_window_s", 12.0),
+        settings.get("pedestrian_crossing_share", 0.6),
+    )
+    if traffic != (0, 12.0, 0.6):
+        lane_ends += (
+            f"\n- pedestrians: {traffic[0]}-{settings['max_pedestrians']} an episode, setting off within "
+            f"{traffic[1]:g} s, {traffic[2]:.0%} crossing the ego's path (busier than the world's default; "
+            "training-time option)"
+        )
     opening = settings.get("expert_opening_margin")
     if opening is not None:
         lane_ends += (

@@ -99,6 +99,26 @@ def build_parser() -> argparse.ArgumentParser:
         help="pedestrians per episode at most (default 4)",
     )
     rec.add_argument(
+        "--min-pedestrians",
+        type=int,
+        default=RecordSettings.min_pedestrians,
+        help="pedestrians per episode at least (default 0; with the two options below a training-time option for "
+        "recording more encounters with walkers)",
+    )
+    rec.add_argument(
+        "--pedestrian-start-window",
+        type=float,
+        default=RecordSettings.pedestrian_start_window_s,
+        metavar="SECONDS",
+        help="pedestrians set off within this many seconds of the start (default 12)",
+    )
+    rec.add_argument(
+        "--pedestrian-crossing-share",
+        type=float,
+        default=RecordSettings.pedestrian_crossing_share,
+        help="share of pedestrians that cross the lane between the start and the slot (default 0.6)",
+    )
+    rec.add_argument(
         "--image-size",
         type=_image_size,
         default=RecordSettings.image_size,
@@ -309,6 +329,9 @@ def _cmd_record(args: argparse.Namespace) -> int:
         start_distance=args.start_distance,
         start_side=args.start_side,
         expert_opening_margin=args.expert_opening_margin,
+        min_pedestrians=args.min_pedestrians,
+        pedestrian_start_window_s=args.pedestrian_start_window,
+        pedestrian_crossing_share=args.pedestrian_crossing_share,
     )
     if args.push_to_hub:
         try:

@@ -74,6 +74,7 @@ def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
         layout_kwargs={"par_lane_end_prob": settings.lane_end_prob},
         start_distance=settings.start_distance,
         start_side=settings.start_side,
+        pedestrian_traffic=settings.pedestrian_traffic(),
     )
 
 

@@ -15,6 +15,7 @@ from typing import Any
 
 from gym_parking.features import IMAGE_SIZE, MAX_PEDESTRIANS
 from gym_parking.layout import START_DISTANCE, check_start_options
+from gym_parking.pedestrians import PedestrianTraffic
 
 DEFAULT_REPO_ID = "lerobot_parkformer/parking_expert"
 SCENARIOS: tuple[str, ...] = ("perpendicular", "parallel")
@@ -36,6 +37,9 @@ _LATER_FIELDS: dict[str, Any] = {
     "start_side": "any",
     "expert_opening_margin": None,
     "dagger_replan_moving": False,
+    "min_pedestrians": 0,
+    "pedestrian_start_window_s": 12.0,
+    "pedestrian_crossing_share": 0.6,
 }
 """Settings added after the first recordings, with the defaults at which ``to_dict`` leaves them out."""
 
@@ -128,6 +132,14 @@ class RecordSettings:
     start_side: str = "any"
     """Where the target slot lies along the start heading: ``any`` (the world's mixture), ``ahead`` or ``behind``
     (``layout.START_SIDES``)."""
+    min_pedestrians: int = 0
+    """Fewest pedestrians an episode draws (``gym_parking.pedestrians.PedestrianTraffic``; the world's default 0).
+    With ``pedestrian_start_window_s`` and ``pedestrian_crossing_share`` a training-time option for recording more
+    encounters with walkers; the benchmark's world keeps the defaults."""
+    pedestrian_start_window_s: float = 12.0
+    """Pedestrians set off at a time uniform on ``[0, this]`` s (the world's default 12)."""
+    pedestrian_crossing_share: float = 0.6
+    """Share of pedestrians that cross the lane between the start and the slot (the world's default 0.6)."""
     expert_opening_margin: float | None = None
     """Street only: the expert (driving, or labelling a DAgger run) plans each path's first metres with this hard
     clearance to parked cars and kerb first (``gym_parking.expert.with_opening_margin``), m; None: its usual
@@ -157,6 +169,7 @@ class RecordSettings:
         if not (0.0 <= self.lane_end_prob <= 1.0):
             raise ValueError(f"lane_end_prob must be in [0, 1], got {self.lane_end_prob}")
         check_start_options(self.start_distance, self.start_side)
+        self.pedestrian_traffic().check(self.max_pedestrians)
         m = self.expert_opening_margin
         if m is not None and not (math.isfinite(m) and m > 0):
             raise ValueError(f"expert_opening_margin must be a positive number of metres, got {m}")
@@ -179,14 +192,23 @@ class RecordSettings:
                 f"max_steps must be >= 2 (LeRobot needs 2 frames for stats), got {self.max_steps}"
             )
 
+    def pedestrian_traffic(self) -> PedestrianTraffic:
+        """The env's pedestrian-traffic option these settings record with."""
+        return PedestrianTraffic(
+            min_count=self.min_pedestrians,
+            start_window_s=self.pedestrian_start_window_s,
+            crossing_share=self.pedestrian_crossing_share,
+        )
+
     def episodes_per_scenario(self) -> dict[str, int]:
         """The total split as evenly as possible across scenarios (earlier scenarios get the remainder)."""
         n, k = divmod(self.episodes, len(self.scenarios))
         return {s: n + (1 if i < k else 0) for i, s in enumerate(self.scenarios)}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able form (tuples become lists). ``lane_end_prob``, ``start_distance``, ``start_side``,
-        ``expert_opening_margin`` and ``dagger_replan_moving`` are left out at their defaults so that the
+        """JSON-able form (tuples become lists). The settings added after the first recordings
+        (``_LATER_FIELDS``: the lane end, start options, opening margin, re-planning labels, pedestrian traffic)
+        are left out at their defaults so that the
         fingerprints of recordings made before they existed stay valid (an interrupted one still resumes)."""
         data = json.loads(json.dumps(asdict(self)))
         for key, default in _LATER_FIELDS.items():

@@ -20,7 +20,7 @@ from .layout import (
     sample_start,
     split_slots,
 )
-from .pedestrians import PedestrianTracker, spawn_pedestrians, step_pedestrian
+from .pedestrians import PedestrianTracker, PedestrianTraffic, spawn_pedestrians, step_pedestrian
 from .rig import BEV_CLASSES, CAMERA_NAMES, DEFAULT_RIG, BevSpec
 from .vehicle import FORWARD, REVERSE, VehicleParams, VehicleState, step_vehicle, wrap_angle
 from .world import CollisionWorld
@@ -99,6 +99,8 @@ class ParkingEnv(gym.Env):
     ``reset(options=...)`` accepts ``target_slot`` (int) and ``start_pose`` ((x, y, yaw) of the ego centre).
     Without ``start_pose`` the start is drawn ``start_distance`` metres from the slot centre, on the side
     ``start_side`` (``any``, ``ahead``: the car drives towards the slot, ``behind``: it has driven past it).
+    ``pedestrian_traffic`` (``pedestrians.PedestrianTraffic`` or its fields as a dict) sets how many pedestrians an
+    episode draws and when they set off; its default is the world's, a busier one is a training-time option.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -126,6 +128,7 @@ class ParkingEnv(gym.Env):
         render_size: int = 512,
         render_cameras_in_view: bool = False,
         layout_kwargs: dict | None = None,
+        pedestrian_traffic: PedestrianTraffic | dict | None = None,
     ) -> None:
         super().__init__()
         h, w = (image_size, image_size) if isinstance(image_size, int) else tuple(image_size)
@@ -137,6 +140,10 @@ class ParkingEnv(gym.Env):
             raise ValueError(
                 f"pedestrian_history must be >= 3 (for accelerations), got {pedestrian_history}."
             )
+        if isinstance(pedestrian_traffic, dict):
+            pedestrian_traffic = PedestrianTraffic(**pedestrian_traffic)
+        self.pedestrian_traffic = pedestrian_traffic or PedestrianTraffic()
+        self.pedestrian_traffic.check(max_pedestrians)
         if physics_hz % control_hz != 0:
             raise ValueError(f"physics_hz ({physics_hz}) must be a multiple of control_hz ({control_hz}).")
         if render_mode not in (None, "rgb_array"):
@@ -234,7 +241,9 @@ class ParkingEnv(gym.Env):
         else:
             x, y, yaw = sample_start(self.scene, rng, self.params, self.start_distance, self.start_side)
         self.ego = VehicleState(x=x, y=y, yaw=yaw)
-        self.pedestrians = spawn_pedestrians(self.scene, rng, self.max_pedestrians, (x, y))
+        self.pedestrians = spawn_pedestrians(
+            self.scene, rng, self.max_pedestrians, (x, y), traffic=self.pedestrian_traffic
+        )
         self.world = CollisionWorld(self.scene, self.params, self.max_pedestrians)
         self.world.set_ego(x, y, yaw)
         self.world.set_pedestrians([None] * self.max_pedestrians)

@@ -69,23 +69,53 @@ class Pedestrian:
         return new, self.start + self.heading * new
 
 
+@dataclass(frozen=True)
+class PedestrianTraffic:
+    """How many pedestrians an episode draws, which way they walk and when they set off.
+
+    The defaults are the world's (and the benchmark protocol's). The other settings are a training-time option for
+    recording more encounters with walkers (``parking-dataset record --min-pedestrians ...``); the draws from the
+    episode's generator are the same in number and order whatever the settings, so only the drawn values change.
+    """
+
+    min_count: int = 0
+    """Fewest pedestrians an episode draws (the count is uniform on ``min_count..max_count``)."""
+    start_window_s: float = 12.0
+    """Each pedestrian sets off at a time uniform on ``[0, start_window_s]`` s after the episode's start."""
+    crossing_share: float = 0.6
+    """Probability that a pedestrian crosses the lane between the ego's start and the target slot (the rest walk
+    along the lanes)."""
+
+    def check(self, max_count: int) -> None:
+        """Raise ``ValueError`` naming the bad setting (``max_count``: the env's pedestrian slots)."""
+        if not 0 <= self.min_count <= max_count:
+            raise ValueError(
+                f"min_pedestrians must be in [0, max_pedestrians={max_count}], got {self.min_count}."
+            )
+        if not (math.isfinite(self.start_window_s) and self.start_window_s > 0):
+            raise ValueError(
+                f"pedestrian_start_window_s must be a positive number, got {self.start_window_s}."
+            )
+        if not 0.0 <= self.crossing_share <= 1.0:
+            raise ValueError(f"pedestrian_crossing_share must be in [0, 1], got {self.crossing_share}.")
+
+
 def spawn_pedestrians(
     scene: Scene,
     rng: np.random.Generator,
     max_count: int,
     ego_xy: tuple[float, float],
     speed_range: tuple[float, float] = (0.5, 1.6),
-    start_time_range: tuple[float, float] = (0.0, 12.0),
-    crossing_share: float = 0.6,
+    traffic: PedestrianTraffic = PedestrianTraffic(),
 ) -> list[Pedestrian]:
-    """Draw 0..``max_count`` pedestrians for an episode.
+    """Draw ``traffic.min_count``..``max_count`` pedestrians for an episode.
 
-    A share ``crossing_share`` of them cross the lane between the ego's start and the target slot (they cross the
-    ego's path); the rest walk along the lanes, some with a pause.
+    A share ``traffic.crossing_share`` of them cross the lane between the ego's start and the target slot (they
+    cross the ego's path); the rest walk along the lanes, some with a pause.
     """
     if max_count <= 0:
         return []
-    n = int(rng.integers(0, max_count + 1))
+    n = int(rng.integers(traffic.min_count, max_count + 1))
     target = np.array([scene.target.x, scene.target.y])
     ego = np.asarray(ego_xy, dtype=np.float64)
     lo_x, hi_x = min(ego[0], target[0]) - 4.0, max(ego[0], target[0]) + 4.0
@@ -99,7 +129,7 @@ def spawn_pedestrians(
     ] or list(scene.alongs)
     peds = []
     for _ in range(n):
-        crossing = rng.random() < crossing_share
+        crossing = rng.random() < traffic.crossing_share
         walk: Walkway = (
             near[int(rng.integers(len(near)))] if crossing else alongs[int(rng.integers(len(alongs)))]
         )
@@ -123,7 +153,7 @@ def spawn_pedestrians(
                 start=a,
                 end=b,
                 speed=float(rng.uniform(*speed_range)),
-                start_time=float(rng.uniform(*start_time_range)),
+                start_time=float(rng.uniform(0.0, traffic.start_window_s)),
                 pause_at=float(rng.uniform(0.3, 0.7)),
                 pause_duration=float(rng.uniform(1.0, 4.0)),
             )
