@@ -97,6 +97,7 @@ def test_compare_counts_each_event_per_group(tmp_path: Path) -> None:
         "a": 4,
         "b": 5,
         "n": 8,
+        "n_b": 8,
         "p": rows["SR"]["p"],
         "p_cells": rows["SR"]["p_cells"],
     }
@@ -142,9 +143,17 @@ def test_compare_pools_rows_joined_by_plus(tmp_path: Path) -> None:
     assert (rows["SR"]["a"], rows["SR"]["b"], rows["SR"]["n"]) == (10, 4, 16)
     assert rows["SR"]["p"] == pytest.approx(C.fisher_exact_two_sided(10, 16, 4, 16))
     assert (rows["slot 1"]["a"], rows["slot 1"]["n"]) == (8, 8)
-    # Pooled against a single row: the run counts differ, refused.
-    with pytest.raises(ValueError, match="runs of the same protocol"):
-        C.compare_scenario(pooled["parallel"], single["parallel"])
+    # Pooled against a single row (two seeds against one): Fisher's test over each side's own total, and no cell
+    # test (it swaps whole cells and needs as many runs per cell on each side).
+    rows = {r["what"]: r for r in C.compare_scenario(pooled["parallel"], single["parallel"])}
+    assert (rows["SR"]["a"], rows["SR"]["n"], rows["SR"]["b"], rows["SR"]["n_b"]) == (10, 16, 2, 8)
+    assert rows["SR"]["p"] == pytest.approx(C.fisher_exact_two_sided(10, 16, 2, 8))
+    assert rows["SR"]["p"] != pytest.approx(C.fisher_exact_two_sided(10, 16, 2, 16))
+    assert all(r["p_cells"] is None for r in rows.values())
+    # A collision kind only one side has is counted over each side's runs.
+    assert (rows["collision with obstacle"]["a"], rows["collision with obstacle"]["n_b"]) == (4, 8)
+    assert (rows["slot 1"]["n"], rows["slot 1"]["n_b"]) == (8, 4)
+    assert "| SR | 10 | 2 | 16 / 8 |" in C.markdown("a", "b", "parallel", list(rows.values()))
     other = _table(tmp_path / "o.json", "o", ["success"] * 8, digest="other")
     with pytest.raises(ValueError, match="different parallel protocols"):
         C.load_pooled(f"{a1}+{other}")

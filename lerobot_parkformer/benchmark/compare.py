@@ -228,7 +228,11 @@ def compare_scenario(
     """Rows of the comparison of two ``load_row`` scenario entries: [{"what", "a", "b", "n", "p", "p_cells"}, ...].
 
     ``p`` is Fisher's over runs; ``p_cells`` the cell test's (``sign_flip_p``) for the headline rates, ``None`` for
-    the other events (a slot's or a pose's runs are a handful of cells or one).
+    the other events (a slot's or a pose's runs are a handful of cells or one). ``n`` counts A's runs, ``n_b`` B's.
+
+    The two sides may pool different numbers of rows (three training seeds against two, say): Fisher's test then
+    compares the two pools' counts over their own run totals, and ``p_cells`` is ``None`` throughout, because the
+    cell test swaps whole cells between the sides and needs as many runs per cell on each.
 
     Raises ValueError when the two rows ran different protocols (different seeds or run lists).
     """
@@ -236,22 +240,24 @@ def compare_scenario(
     if da != db:
         raise ValueError(f"the rows ran different protocols (digest {da} vs {db}): their runs do not pair up")
     runs_a, runs_b = a["row"]["runs"], b["row"]["runs"]
-    if len(runs_a) != len(runs_b):
-        raise ValueError(f"the rows hold {len(runs_a)} and {len(runs_b)} runs of the same protocol")
     # Parsed once a side: the footprint overlaps of the strict rate are computed once and cached on the records.
     records_a, records_b = ([RunRecord.from_dict(d) for d in runs] for runs in (runs_a, runs_b))
+    paired = len(runs_a) == len(runs_b)
     ca, cb = _counts(records_a), _counts(records_b)
-    sizes = {what: n for what, _, n in ca + cb}
+    sizes_a, sizes_b = {what: n for what, _, n in ca}, {what: n for what, _, n in cb}
+    # An event one side never counts (a collision kind) is counted over all of that side's runs.
+    sizes_a = {what: sizes_a.get(what, len(runs_a)) for what in {**sizes_a, **sizes_b}}
+    sizes_b = {what: sizes_b.get(what, len(runs_b)) for what in sizes_a}
     ka, kb = {what: k for what, k, _ in ca}, {what: k for what, k, _ in cb}
     events = sorted(set(ka) | set(kb), key=_display_order)
     out = []
     for what in events:
         if " pose " in what and not by_pose:
             continue
-        x, y, size = ka.get(what, 0), kb.get(what, 0), sizes[what]
+        x, y, n_a, n_b = ka.get(what, 0), kb.get(what, 0), sizes_a[what], sizes_b[what]
         p_cells = (
             sign_flip_p(cell_differences(records_a, records_b, what), resamples, seed)
-            if what in _EVENTS
+            if paired and what in _EVENTS
             else None
         )
         out.append(
@@ -259,8 +265,9 @@ def compare_scenario(
                 "what": what,
                 "a": x,
                 "b": y,
-                "n": size,
-                "p": fisher_exact_two_sided(x, size, y, size),
+                "n": n_a,
+                "n_b": n_b,
+                "p": fisher_exact_two_sided(x, n_a, y, n_b),
                 "p_cells": p_cells,
             }
         )
@@ -318,6 +325,12 @@ def errors_markdown(name_a: str, name_b: str, rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _of(row: dict) -> str:
+    """The "of" column: the runs counted, or A's / B's where the sides pool different numbers of rows."""
+    n_b = row.get("n_b", row["n"])
+    return str(row["n"]) if n_b == row["n"] else f"{row['n']} / {n_b}"
+
+
 def markdown(name_a: str, name_b: str, scenario: str, rows: list[dict]) -> str:
     lines = [
         f"### {scenario}: {name_a} against {name_b}",
@@ -326,7 +339,7 @@ def markdown(name_a: str, name_b: str, scenario: str, rows: list[dict]) -> str:
         "|---|---|---|---|---|---|",
     ]
     lines += [
-        f"| {r['what']} | {r['a']} | {r['b']} | {r['n']} | {r['p']:.2g} | "
+        f"| {r['what']} | {r['a']} | {r['b']} | {_of(r)} | {r['p']:.2g} | "
         f"{'-' if r.get('p_cells') is None else format(r['p_cells'], '.2g')} |"
         for r in rows
     ]
