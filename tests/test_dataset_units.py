@@ -253,3 +253,7 @@ def test_card_names_the_start_options() -> None:
     line = text(RecordSettings(episodes=2, start_distance=(6.5, 8.5), start_side="ahead"))
     assert "start poses: 6.5-8.5 m from the slot centre, the target slot ahead of the car" in line
     assert "the car past the slot" in text(RecordSettings(episodes=2, start_side="behind"))
+    # The pedestrian-traffic option is named only when set.
+    assert "busier than the world's default" not in text(RecordSettings(episodes=2))
+    busy = text(RecordSettings(episodes=2, min_pedestrians=3, pedestrian_start_window_s=8.0))
+    assert "pedestrians: 3-4 an episode, setting off within 8 s, 60% crossing" in busy
