@@ -403,6 +403,9 @@ def test_pedestrian_traffic_option() -> None:
         busy.reset(seed=seed)
         a = [(p.behaviour, p.start_time, *p.start, *p.end) for p in plain.pedestrians]
         assert a == [(p.behaviour, p.start_time, *p.start, *p.end) for p in explicit.pedestrians]
+        # The walkers are drawn last: the scene and the start do not depend on the traffic option.
+        assert (busy.ego.x, busy.ego.y, busy.ego.yaw) == (plain.ego.x, plain.ego.y, plain.ego.yaw)
+        assert busy.scene.target == plain.scene.target
         counts.append(len(plain.pedestrians))
         busy_counts.append(len(busy.pedestrians))
         assert all(0.0 <= p.start_time <= 5.0 for p in busy.pedestrians)

@@ -74,8 +74,9 @@ class PedestrianTraffic:
     """How many pedestrians an episode draws, which way they walk and when they set off.
 
     The defaults are the world's (and the benchmark protocol's). The other settings are a training-time option for
-    recording more encounters with walkers (``parking-dataset record --min-pedestrians ...``); the draws from the
-    episode's generator are the same in number and order whatever the settings, so only the drawn values change.
+    recording more encounters with walkers (``parking-dataset record --min-pedestrians ...``). The walkers are
+    drawn last in ``ParkingEnv.reset``, after the scene and the start pose, so a seed's scene and start do not depend
+    on these settings; at the defaults the draws are exactly the world's own.
     """
 
     min_count: int = 0
