@@ -12,6 +12,7 @@ from lerobot.datasets.utils import create_lerobot_dataset_card
 
 from gym_parking.action_bins import ActionBins
 from gym_parking.layout import START_DISTANCE
+from gym_parking.pedestrians import PedestrianTraffic
 
 from .metadata import DATASET_RELPATH, RIG_RELPATH
 from .settings import RETRY_SEED_STRIDE
@@ -140,15 +141,16 @@ def _making_text(info: dict[str, Any]) -> str:
             "behind": ", the car past the slot",
         }[side]
         lane_ends += f"\n- start poses: {lo:g}-{hi:g} m from the slot centre{where} (training-time option)"
-    traffic = (
-        settings.get("min_pedestrians", 0),
-        settings.get("pedestrian_start_window_s", 12.0),
-        settings.get("pedestrian_crossing_share", 0.6),
+    world = PedestrianTraffic()
+    traffic = PedestrianTraffic(
+        settings.get("min_pedestrians", world.min_count),
+        settings.get("pedestrian_start_window_s", world.start_window_s),
+        settings.get("pedestrian_crossing_share", world.crossing_share),
     )
-    if traffic != (0, 12.0, 0.6):
+    if traffic != world:
         lane_ends += (
-            f"\n- pedestrians: {traffic[0]}-{settings['max_pedestrians']} an episode, setting off within "
-            f"{traffic[1]:g} s, {traffic[2]:.0%} crossing the ego's path (busier than the world's default; "
+            f"\n- pedestrians: {traffic.min_count}-{settings['max_pedestrians']} an episode, setting off "
+            f"within {traffic.start_window_s:g} s, {traffic.crossing_share:.0%} crossing the ego's path (busier than the world's default; "
             "training-time option)"
         )
     opening = settings.get("expert_opening_margin")

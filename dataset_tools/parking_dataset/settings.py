@@ -37,9 +37,9 @@ _LATER_FIELDS: dict[str, Any] = {
     "start_side": "any",
     "expert_opening_margin": None,
     "dagger_replan_moving": False,
-    "min_pedestrians": 0,
-    "pedestrian_start_window_s": 12.0,
-    "pedestrian_crossing_share": 0.6,
+    "min_pedestrians": PedestrianTraffic.min_count,
+    "pedestrian_start_window_s": PedestrianTraffic.start_window_s,
+    "pedestrian_crossing_share": PedestrianTraffic.crossing_share,
 }
 """Settings added after the first recordings, with the defaults at which ``to_dict`` leaves them out."""
 
@@ -132,13 +132,13 @@ class RecordSettings:
     start_side: str = "any"
     """Where the target slot lies along the start heading: ``any`` (the world's mixture), ``ahead`` or ``behind``
     (``layout.START_SIDES``)."""
-    min_pedestrians: int = 0
+    min_pedestrians: int = PedestrianTraffic.min_count
     """Fewest pedestrians an episode draws (``gym_parking.pedestrians.PedestrianTraffic``; the world's default 0).
     With ``pedestrian_start_window_s`` and ``pedestrian_crossing_share`` a training-time option for recording more
     encounters with walkers; the benchmark's world keeps the defaults."""
-    pedestrian_start_window_s: float = 12.0
+    pedestrian_start_window_s: float = PedestrianTraffic.start_window_s
     """Pedestrians set off at a time uniform on ``[0, this]`` s (the world's default 12)."""
-    pedestrian_crossing_share: float = 0.6
+    pedestrian_crossing_share: float = PedestrianTraffic.crossing_share
     """Share of pedestrians that cross the lane between the start and the slot (the world's default 0.6)."""
     expert_opening_margin: float | None = None
     """Street only: the expert (driving, or labelling a DAgger run) plans each path's first metres with this hard

@@ -327,8 +327,7 @@ def errors_markdown(name_a: str, name_b: str, rows: list[dict]) -> str:
 
 def _of(row: dict) -> str:
     """The "of" column: the runs counted, or A's / B's where the sides pool different numbers of rows."""
-    n_b = row.get("n_b", row["n"])
-    return str(row["n"]) if n_b == row["n"] else f"{row['n']} / {n_b}"
+    return str(row["n"]) if row["n_b"] == row["n"] else f"{row['n']} / {row['n_b']}"
 
 
 def markdown(name_a: str, name_b: str, scenario: str, rows: list[dict]) -> str:
