@@ -403,8 +403,7 @@ def test_expert_sweep_with_pedestrians(scenario: str) -> None:
     assert s["collision_rate"] == 0.0, s["failures"]
     assert s["success_rate"] == 100.0, s["failures"]
     assert s["within_target"] == 100.0, s["imprecise"]
-    assert s["step_ms_mean"] < 2.0
-    assert s["plan_ms_mean"] < 1000.0
+    # Speed is measured by bench/bench_expert.py beside the world's own step, not asserted here (noisy machines).
 
 
 def test_expert_parks_beside_a_lane_end_planter() -> None:

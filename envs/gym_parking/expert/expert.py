@@ -170,6 +170,10 @@ class ParkingExpert:
             snap = DEFAULT_ACTION_BINS
         self.snap: Snapper | None = snap or None
         self.env: ParkingEnv | None = None
+        self._clear_episode_state()
+
+    def _clear_episode_state(self) -> None:
+        """Forget the last episode's plan, timers and counters (at construction and at every ``reset``)."""
         self.tracker: PathTracker | None = None
         self.last_plan: PlanResult | None = None
         self.plan_time = 0.0
@@ -204,12 +208,12 @@ class ParkingExpert:
         self.scenario = scene.scenario
         cfg = self.config
         if self.scenario == "perpendicular":
-            goal_yaw, self.planner_configs, runways = t.yaw, cfg.perpendicular, cfg.perpendicular_runways
+            self.planner_configs, runways = cfg.perpendicular, cfg.perpendicular_runways
         else:
-            goal_yaw, self.planner_configs, runways = t.yaw, cfg.parallel, cfg.parallel_runways
-        self.goal_centre = (t.x, t.y, goal_yaw)
+            self.planner_configs, runways = cfg.parallel, cfg.parallel_runways
+        self.goal_centre = (t.x, t.y, t.yaw)
         self.goal = GoalSpec(
-            centre_to_rear(t.x, t.y, goal_yaw, self.params.rear_axle_offset), runways, cfg.runway_bonus
+            centre_to_rear(t.x, t.y, t.yaw, self.params.rear_axle_offset), runways, cfg.runway_bonus
         )
         e = u.ego
         m = cfg.region_margin
@@ -217,16 +221,7 @@ class ParkingExpert:
         t0 = time.perf_counter()
         self.cmap = ClearanceMap(scene, region=region)
         self.guard = PedestrianGuard(self.params, cfg.yielding)
-        self.plan_time = 0.0
-        self.act_time = 0.0
-        self.steps = 0
-        self.replans = 0
-        self.holds = 0
-        self.failed_plan = False
-        self._moving_replan_wait = 0
-        self.last_reason = ""
-        self.tracker = None
-        self.last_plan = None
+        self._clear_episode_state()
         self._plan_from(centre_to_rear(e.x, e.y, e.yaw, self.params.rear_axle_offset))
         # Planning time of the episode includes building the clearance map.
         self.plan_time = time.perf_counter() - t0
