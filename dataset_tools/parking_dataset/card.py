@@ -150,8 +150,8 @@ def _making_text(info: dict[str, Any]) -> str:
     if traffic != world:
         lane_ends += (
             f"\n- pedestrians: {traffic.min_count}-{settings['max_pedestrians']} an episode, setting off "
-            f"within {traffic.start_window_s:g} s, {traffic.crossing_share:.0%} crossing the ego's path (busier than the world's default; "
-            "training-time option)"
+            f"within {traffic.start_window_s:g} s, {traffic.crossing_share:.0%} crossing the ego's path "
+            "(busier than the world's default; training-time option)"
         )
     opening = settings.get("expert_opening_margin")
     if opening is not None:

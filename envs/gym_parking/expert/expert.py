@@ -428,13 +428,10 @@ def run_expert_episodes(
     """
     import gymnasium as gym
 
-    import gym_parking  # noqa: F401  (registers the ids)
+    from gym_parking import GYM_IDS  # importing the package registers the ids
 
-    gym_id = {"perpendicular": "gym_parking/Perpendicular-v0", "parallel": "gym_parking/Parallel-v0"}[
-        scenario
-    ]
     env = gym.make(
-        gym_id,
+        GYM_IDS[scenario],
         use_cameras=False,
         render_mode=None,
         max_pedestrians=max_pedestrians,
