@@ -14,7 +14,7 @@ from gym_parking.action_bins import ActionBins
 from gym_parking.layout import START_DISTANCE
 from gym_parking.pedestrians import PedestrianTraffic
 
-from .metadata import DATASET_RELPATH, RIG_RELPATH
+from .metadata import DATASET_RELPATH, RIG_RELPATH, TRIM_KEY
 from .settings import RETRY_SEED_STRIDE
 
 TAGS = ["parking", "autonomous-driving", "parkformer", "gym_parking", "pedestrians", "imitation-learning"]
@@ -79,7 +79,23 @@ def _expert_text(expert: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _trim_text(trim: dict[str, Any]) -> str:
+    """What ``parking-dataset trim`` kept of its source."""
+    return (
+        f" Trimmed by `parking-dataset trim` from `{trim['source']}` ({trim['source_episodes']} episodes, "
+        f"{trim['source_frames']} frames): each episode from its first frame within {trim['goal_within_m']:g} m of "
+        f"its goal to its end, {trim['episodes']} episodes and {trim['frames']} frames kept; the figures below "
+        "describe the source's whole episodes."
+    )
+
+
 def _provenance_text(info: dict[str, Any]) -> str:
+    """Who drove the episodes and which were kept (and, for a trimmed dataset, what the trim kept)."""
+    text = _driver_text(info)
+    return text + _trim_text(info[TRIM_KEY]) if TRIM_KEY in info else text
+
+
+def _driver_text(info: dict[str, Any]) -> str:
     """Who drove the episodes and which were kept."""
     if "combined_from" in info:
         parts = [f"`{c['repo_id']}` ({c['episodes']} episodes)" for c in info["combined_from"]]

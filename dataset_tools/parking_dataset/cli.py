@@ -5,6 +5,8 @@ parking-dataset record --episodes 8 --root /tmp/parking
 parking-dataset validate [--repo-id ID | --root DIR]
 parking-dataset push [--repo-id ID | --root DIR] [--private]
 parking-dataset info [--repo-id ID | --root DIR]
+parking-dataset combine --repo-id OUT --sources A B ...
+parking-dataset trim --repo-id OUT --source SRC --goal-within-m 3
 """
 
 from __future__ import annotations
@@ -279,6 +281,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     comb.add_argument("--overwrite", action="store_true", help="replace an existing output dataset")
 
+    trim = sub.add_parser(
+        "trim",
+        help="copy a dataset keeping each episode from its first frame near the goal (no-video datasets only)",
+    )
+    _add_location(trim)
+    trim.add_argument(
+        "--source", required=True, help="source dataset: a repo id in LeRobot's cache or a folder"
+    )
+    trim.add_argument(
+        "--goal-within-m",
+        type=float,
+        required=True,
+        help="keep each episode from its first frame with the slot centre within this distance (m) of the ego",
+    )
+    trim.add_argument("--overwrite", action="store_true", help="replace an existing output dataset")
+
     info = sub.add_parser(
         "info", help="print what a dataset holds (episodes, frames, seeds, the expert's figures)"
     )
@@ -433,13 +451,9 @@ def _cmd_push(args: argparse.Namespace) -> int:
 
 def _cmd_combine(args: argparse.Namespace) -> int:
     from .combine import CombineError, combine_datasets
-    from .record import resolve_root
     from .validate import validate_dataset
 
-    sources = []
-    for src in args.sources:
-        path = Path(src).expanduser()
-        sources.append((path.name, path.resolve()) if path.is_dir() else (src, resolve_root(src, None)))
+    sources = [_source(src) for src in args.sources]
     try:
         root = combine_datasets(sources, args.repo_id, _root(args), overwrite=args.overwrite)
     except (CombineError, FileExistsError) as err:
@@ -447,6 +461,36 @@ def _cmd_combine(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     report = validate_dataset(root)
     print(f"Combined {len(sources)} datasets into {root}")
+    print(report.format())
+    return 0 if report.ok else EXIT_INVALID
+
+
+def _source(text: str) -> tuple[str, Path]:
+    """A source dataset named on the command line: a folder, or a repo id in LeRobot's cache."""
+    from .record import resolve_root
+
+    path = Path(text).expanduser()
+    return (path.name, path.resolve()) if path.is_dir() else (text, resolve_root(text, None))
+
+
+def _cmd_trim(args: argparse.Namespace) -> int:
+    from .metadata import DATASET_RELPATH, TRIM_KEY
+    from .trim import TrimError, trim_dataset
+    from .validate import validate_dataset
+
+    try:
+        root = trim_dataset(
+            _source(args.source), args.repo_id, _root(args), args.goal_within_m, args.overwrite
+        )
+    except (TrimError, FileExistsError, FileNotFoundError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    trim = json.loads((root / DATASET_RELPATH).read_text())[TRIM_KEY]
+    print(
+        f"Trimmed {trim['source']} ({trim['source_episodes']} episodes, {trim['source_frames']} frames) into {root}: "
+        f"{trim['episodes']} episodes, {trim['frames']} frames within {trim['goal_within_m']:g} m of the goal onwards"
+    )
+    report = validate_dataset(root)
     print(report.format())
     return 0 if report.ok else EXIT_INVALID
 
@@ -488,6 +532,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "validate": _cmd_validate,
         "push": _cmd_push,
         "combine": _cmd_combine,
+        "trim": _cmd_trim,
         "info": _cmd_info,
     }
     return commands[args.command](args)

@@ -18,7 +18,7 @@ from gym_parking.action_bins import ACTION_BINS_RELPATH
 
 from .card import write_card
 from .merge import merge_segments
-from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH
+from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH, TRIM_KEY
 from .settings import FORMAT_VERSION, generator_version
 
 
@@ -93,7 +93,7 @@ def combine_datasets(
                 "episodes": len(eps["episodes"]),
                 **{
                     k: info[k]
-                    for k in ("settings", "settings_fingerprint", "expert", "combined_from")
+                    for k in ("settings", "settings_fingerprint", "expert", "combined_from", TRIM_KEY)
                     if k in info
                 },
             }

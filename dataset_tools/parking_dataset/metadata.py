@@ -27,6 +27,8 @@ from .settings import FORMAT_VERSION, RETRY_SEED_STRIDE, RecordSettings, generat
 RIG_RELPATH = "meta/parking_rig.json"
 EPISODES_RELPATH = "meta/parking_episodes.json"
 DATASET_RELPATH = "meta/parking_dataset.json"
+TRIM_KEY = "trimmed"
+"""The key of ``meta/parking_dataset.json`` that records a ``parking-dataset trim`` (its source and radius)."""
 EXTRA_META_FILES: tuple[str, ...] = (ACTION_BINS_RELPATH, RIG_RELPATH, EPISODES_RELPATH, DATASET_RELPATH)
 
 
