@@ -33,7 +33,6 @@ from .card import write_card
 from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH, TRIM_KEY
 from .settings import FORMAT_VERSION, generator_version
 
-
 MIN_EPISODE_FRAMES = 2
 """Fewest frames a trimmed episode keeps: LeRobot's per-episode statistics of a single frame have other shapes than
 those of longer episodes and cannot be aggregated with them (``compute_stats``), so shorter tails are left out."""
