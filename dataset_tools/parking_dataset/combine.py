@@ -12,28 +12,17 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
-from typing import Any
 
 from gym_parking.action_bins import ACTION_BINS_RELPATH
 
 from .card import write_card
 from .merge import merge_segments
-from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH, TRIM_KEY
+from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH, TRIM_KEY, read_meta_json
 from .settings import FORMAT_VERSION, generator_version
 
 
 class CombineError(ValueError):
     """The sources cannot be combined (missing metadata, different bins, rig or features)."""
-
-
-def _read(root: Path, relpath: str) -> Any:
-    path = root / relpath
-    if not path.is_file():
-        raise CombineError(f"{root} is not a recorded parking dataset: {relpath} is missing")
-    try:
-        return json.loads(path.read_text())
-    except json.JSONDecodeError as err:
-        raise CombineError(f"{path} is corrupted ({err})") from err
 
 
 def combine_datasets(
@@ -60,11 +49,11 @@ def combine_datasets(
         raise CombineError(
             f"the sources' {ACTION_BINS_RELPATH} differ or are missing: actions would not mean the same"
         )
-    rigs = [_read(r, RIG_RELPATH) for r in roots]
+    rigs = [read_meta_json(r, RIG_RELPATH, CombineError) for r in roots]
     if any(rig != rigs[0] for rig in rigs):
         raise CombineError(f"the sources' camera rigs ({RIG_RELPATH}) differ")
-    episode_files = [_read(r, EPISODES_RELPATH) for r in roots]
-    dataset_files = [_read(r, DATASET_RELPATH) for r in roots]
+    episode_files = [read_meta_json(r, EPISODES_RELPATH, CombineError) for r in roots]
+    dataset_files = [read_meta_json(r, DATASET_RELPATH, CombineError) for r in roots]
 
     out_root = Path(out_root)
     staging = out_root.with_name(f".{out_root.name}.combining")

@@ -32,6 +32,17 @@ TRIM_KEY = "trimmed"
 EXTRA_META_FILES: tuple[str, ...] = (ACTION_BINS_RELPATH, RIG_RELPATH, EPISODES_RELPATH, DATASET_RELPATH)
 
 
+def read_meta_json(root: Path, relpath: str, error: type[Exception] = ValueError) -> Any:
+    """Our JSON file ``relpath`` of the recorded dataset at ``root``; ``error`` names a missing or corrupted one."""
+    path = root / relpath
+    if not path.is_file():
+        raise error(f"{root} is not a recorded parking dataset: {relpath} is missing")
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as err:
+        raise error(f"{path} is corrupted ({err})") from err
+
+
 def rig_metadata(image_size: tuple[int, int]) -> dict[str, Any]:
     """The camera rig, BEV grid and depth format as recorded (``meta/parking_rig.json``)."""
     h, w = image_size

@@ -30,7 +30,7 @@ from gym_parking.action_bins import ACTION_BINS_RELPATH
 from gym_parking.features import OBS_GOAL
 
 from .card import write_card
-from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH, TRIM_KEY
+from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH, TRIM_KEY, read_meta_json
 from .settings import FORMAT_VERSION, generator_version
 
 MIN_EPISODE_FRAMES = 2
@@ -40,16 +40,6 @@ those of longer episodes and cannot be aggregated with them (``compute_stats``),
 
 class TrimError(ValueError):
     """The source cannot be trimmed (not a recorded parking dataset, video features, no episode left)."""
-
-
-def _read(root: Path, relpath: str) -> Any:
-    path = root / relpath
-    if not path.is_file():
-        raise TrimError(f"{root} is not a recorded parking dataset: {relpath} is missing")
-    try:
-        return json.loads(path.read_text())
-    except json.JSONDecodeError as err:
-        raise TrimError(f"{path} is corrupted ({err})") from err
 
 
 def first_frame_within(goal: np.ndarray, radius_m: float) -> int | None:
@@ -84,9 +74,9 @@ def trim_dataset(
         raise TrimError(f"the output {out_root} is the source")
     if out_root.exists() and not overwrite:
         raise FileExistsError(f"{out_root} exists; pass --overwrite to replace it")
-    rig = _read(src_root, RIG_RELPATH)
-    episodes_file = _read(src_root, EPISODES_RELPATH)
-    dataset_file = _read(src_root, DATASET_RELPATH)
+    rig = read_meta_json(src_root, RIG_RELPATH, TrimError)
+    episodes_file = read_meta_json(src_root, EPISODES_RELPATH, TrimError)
+    dataset_file = read_meta_json(src_root, DATASET_RELPATH, TrimError)
     if not (src_root / ACTION_BINS_RELPATH).is_file():
         raise TrimError(f"{src_root} is not a recorded parking dataset: {ACTION_BINS_RELPATH} is missing")
 
