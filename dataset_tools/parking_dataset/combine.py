@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
+from typing import Any
 
 from gym_parking.action_bins import ACTION_BINS_RELPATH
 
@@ -64,9 +65,6 @@ def combine_datasets(
     except (ValueError, KeyError) as err:
         shutil.rmtree(staging, ignore_errors=True)
         raise CombineError(f"LeRobot cannot aggregate the sources: {err}") from err
-    (staging / ACTION_BINS_RELPATH).parent.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(roots[0] / ACTION_BINS_RELPATH, staging / ACTION_BINS_RELPATH)
-    (staging / RIG_RELPATH).write_text(json.dumps(rigs[0], indent=2))
     episodes, rejected, combined_from = [], [], []
     offset = 0
     for (src_repo, root), eps, info in zip(sources, episode_files, dataset_files, strict=True):
@@ -87,20 +85,39 @@ def combine_datasets(
                 },
             }
         )
-    (staging / EPISODES_RELPATH).write_text(
-        json.dumps({"format_version": FORMAT_VERSION, "episodes": episodes, "rejected": rejected}, indent=1)
+    return commit_staged_dataset(
+        staging,
+        out_root,
+        repo_id,
+        bins_from=roots[0],
+        rig=rigs[0],
+        episodes={"format_version": FORMAT_VERSION, "episodes": episodes, "rejected": rejected},
+        info={
+            "format_version": FORMAT_VERSION,
+            "generator": "parking_dataset combine (lerobot_parkformer)",
+            "generator_version": generator_version(),
+            "combined_from": combined_from,
+        },
     )
-    (staging / DATASET_RELPATH).write_text(
-        json.dumps(
-            {
-                "format_version": FORMAT_VERSION,
-                "generator": "parking_dataset combine (lerobot_parkformer)",
-                "generator_version": generator_version(),
-                "combined_from": combined_from,
-            },
-            indent=2,
-        )
-    )
+
+
+def commit_staged_dataset(
+    staging: Path,
+    out_root: Path,
+    repo_id: str,
+    bins_from: Path,
+    rig: dict[str, Any],
+    episodes: dict[str, Any],
+    info: dict[str, Any],
+) -> Path:
+    """Finish a dataset that LeRobot has written into ``staging`` (``combine``, ``trim``): our metadata files (the
+    action bins copied from the dataset at ``bins_from``, the rig, the episode records, ``info``) and the card, then
+    replace ``out_root`` with it in one rename. Returns ``out_root``."""
+    (staging / ACTION_BINS_RELPATH).parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(bins_from / ACTION_BINS_RELPATH, staging / ACTION_BINS_RELPATH)
+    (staging / RIG_RELPATH).write_text(json.dumps(rig, indent=2))
+    (staging / EPISODES_RELPATH).write_text(json.dumps(episodes, indent=1))
+    (staging / DATASET_RELPATH).write_text(json.dumps(info, indent=2))
     write_card(staging, repo_id)
     if out_root.exists():
         shutil.rmtree(out_root)

@@ -17,7 +17,6 @@ would mean decoding and re-encoding every video, which changes the pixels.
 
 from __future__ import annotations
 
-import json
 import shutil
 from pathlib import Path
 from typing import Any
@@ -29,7 +28,7 @@ from lerobot.utils.constants import DEFAULT_FEATURES
 from gym_parking.action_bins import ACTION_BINS_RELPATH
 from gym_parking.features import OBS_GOAL
 
-from .card import write_card
+from .combine import commit_staged_dataset
 from .metadata import DATASET_RELPATH, EPISODES_RELPATH, RIG_RELPATH, TRIM_KEY, read_meta_json
 from .settings import FORMAT_VERSION, generator_version
 
@@ -145,15 +144,6 @@ def trim_dataset(
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise
-    (staging / ACTION_BINS_RELPATH).parent.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(src_root / ACTION_BINS_RELPATH, staging / ACTION_BINS_RELPATH)
-    (staging / RIG_RELPATH).write_text(json.dumps(rig, indent=2))
-    # The source's rejected seeds belong to the source's episode numbering; they stay in the source's file.
-    (staging / EPISODES_RELPATH).write_text(
-        json.dumps(
-            {"format_version": FORMAT_VERSION, "episodes": kept, "rejected": [], "dropped": dropped}, indent=1
-        )
-    )
     info = {
         **dataset_file,
         "generator": "parking_dataset trim (lerobot_parkformer)",
@@ -168,10 +158,6 @@ def trim_dataset(
             "frames": frames_kept,
         },
     }
-    (staging / DATASET_RELPATH).write_text(json.dumps(info, indent=2))
-    write_card(staging, repo_id)
-    if out_root.exists():
-        shutil.rmtree(out_root)
-    out_root.parent.mkdir(parents=True, exist_ok=True)
-    staging.rename(out_root)
-    return out_root
+    # The source's rejected seeds belong to the source's episode numbering; they stay in the source's file.
+    episodes = {"format_version": FORMAT_VERSION, "episodes": kept, "rejected": [], "dropped": dropped}
+    return commit_staged_dataset(staging, out_root, repo_id, src_root, rig, episodes, info)
