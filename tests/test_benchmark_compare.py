@@ -261,3 +261,77 @@ def test_sign_flip_exact_and_sampled_agree() -> None:
     assert C.sign_flip_p(np.zeros(7, dtype=np.int64)) == 1.0
     with pytest.raises(ValueError, match="resamples"):
         C.sign_flip_p(many, resamples=0)
+
+
+def _t_tail_by_quadrature(t: float, df: float) -> float:
+    """P(|T| >= |t|) from Student's density integrated numerically (trapezoid on a fine grid): an independent check."""
+    x = np.linspace(0.0, abs(t), 200001)
+    log_c = math.lgamma((df + 1) / 2) - math.lgamma(df / 2) - 0.5 * math.log(df * math.pi)
+    pdf = np.exp(log_c - (df + 1) / 2 * np.log1p(x * x / df))
+    return 1.0 - 2.0 * float(np.trapezoid(pdf, x))
+
+
+def test_student_t_p_matches_closed_forms_and_quadrature() -> None:
+    for t in (0.3, 1.0, 2.5, 7.0):
+        assert C.student_t_two_sided_p(t, 1.0) == pytest.approx(1 - 2 / math.pi * math.atan(t), rel=1e-10)
+        assert C.student_t_two_sided_p(-t, 2.0) == pytest.approx(1 - t / math.sqrt(2 + t * t), rel=1e-10)
+        for df in (2.7, 4.0, 13.3):  # Welch's df are not whole
+            assert C.student_t_two_sided_p(t, df) == pytest.approx(_t_tail_by_quadrature(t, df), abs=1e-7)
+    assert C.student_t_two_sided_p(1.959964, 1e7) == pytest.approx(0.05, abs=1e-5)  # the normal limit
+    assert C.student_t_two_sided_p(0.0, 3.0) == 1.0
+    # I_x(a, 1) = x**a and the symmetry I_x(a, b) = 1 - I_{1-x}(b, a).
+    assert C.incomplete_beta(2.5, 1.0, 0.3) == pytest.approx(0.3**2.5, rel=1e-10)
+    assert C.incomplete_beta(3.0, 0.5, 0.8) == pytest.approx(1 - C.incomplete_beta(0.5, 3.0, 0.2), rel=1e-10)
+    with pytest.raises(ValueError, match="degrees of freedom"):
+        C.student_t_two_sided_p(1.0, 0.0)
+    with pytest.raises(ValueError, match="0 <= x <= 1"):
+        C.incomplete_beta(1.0, 1.0, 1.5)
+
+
+def test_welch_and_permutation_on_hand_made_samples() -> None:
+    # Means 2 and 5, both variances 1: t = 3 / sqrt(2/3), df = 4 exactly.
+    t, df, p = C.welch_t_test([1.0, 2.0, 3.0], [4.0, 5.0, 6.0])
+    assert t == pytest.approx(3 / math.sqrt(2 / 3)) and df == pytest.approx(4.0)
+    assert p == pytest.approx(_t_tail_by_quadrature(t, 4.0), abs=1e-7) and 0.01 < p < 0.05
+    assert C.welch_t_test([1.0, 1.0], [2.0, 2.0]) == (None, None, None)  # no spread at all: undefined
+    with pytest.raises(ValueError, match="at least two values"):
+        C.welch_t_test([1.0], [2.0, 3.0])
+    # Three against three, fully separated: the two extreme splits of 20, p = 0.1, never below 0.05.
+    assert C.label_permutation_p([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]) == pytest.approx(0.1)
+    assert C.label_permutation_p([1.0, 2.0, 3.0], [1.0, 2.0, 3.0]) == 1.0
+    # {3} against {1, 2}: the splits {3} and {1} differ by 1.5 in means, {2} by 0: p = 2 / 3.
+    assert C.label_permutation_p([3.0], [1.0, 2.0]) == pytest.approx(2 / 3)
+
+
+def test_compare_seeds_tests_the_spread_between_pooled_rows(tmp_path: Path) -> None:
+    def member(name: str, wins: int) -> Path:
+        return _table(tmp_path / f"{name}.json", name, ["success"] * wins + ["timeout"] * (8 - wins))
+
+    a = "+".join(str(member(f"a{i}", w)) for i, w in enumerate((4, 6, 5)))
+    b = "+".join(str(member(f"b{i}", w)) for i, w in enumerate((2, 1, 3)))
+    (_, pa), (_, pb) = C.load_pooled(a), C.load_pooled(b)
+    rows = {r["what"]: r for r in C.compare_seeds(pa["parallel"], pb["parallel"])}
+    sr = rows["SR"]
+    assert sr["a"] == [50.0, 75.0, 62.5] and sr["b"] == [25.0, 12.5, 37.5]
+    assert sr["mean_a"] == pytest.approx(62.5) and sr["mean_b"] == pytest.approx(25.0)
+    assert sr["p_welch"] == pytest.approx(C.welch_t_test(sr["a"], sr["b"])[2]) and sr["df"] == pytest.approx(
+        4.0
+    )
+    assert sr["p_permutation"] == pytest.approx(0.1)
+    assert rows["TR"]["p_welch"] == pytest.approx(sr["p_welch"])  # every failure here is a timeout
+    assert rows["CR"]["p_welch"] is None  # no collision anywhere: no spread, undefined
+    assert rows["PE (m)"]["a"] == [0.0, 0.0, 0.0]
+    # Members without a success have no PE / OE: their tests are left out, not made up.
+    none = "+".join(str(member(f"n{i}", 0)) for i in range(2))
+    _, pn = C.load_pooled(none)
+    assert {r["what"]: r for r in C.compare_seeds(pa["parallel"], pn["parallel"])}["OE (deg)"][
+        "p_welch"
+    ] is None
+    # One member a side has no spread to estimate: no seed-level rows, and the run-level tests are unchanged.
+    _, single = C.load_pooled(str(tmp_path / "b0.json"))
+    assert C.compare_seeds(pa["parallel"], single["parallel"]) == []
+    assert C.main([a, b, "--json", str(tmp_path / "seeds.json")]) == 0
+    saved = json.loads((tmp_path / "seeds.json").read_text())["seeds"]["parallel"]
+    assert saved[0]["what"] == "SR" and saved[0]["p_permutation"] == pytest.approx(0.1)
+    table = C.seeds_markdown("a", "b", list(rows.values()))
+    assert "| SR | 50.00 / 75.00 / 62.50 | 25.00 / 12.50 / 37.50 | 62.50 | 25.00 |" in table

@@ -32,12 +32,23 @@ Below the counts it prints the precision of the successes: PE (m) and OE (deg), 
 runs and the difference B - A with a 95 % percentile bootstrap interval (``--resamples`` resamples of each row's
 successes, drawn independently, seeded by ``--bootstrap-seed``): the paper's "target concat raises PE" is a claim
 about this difference.
+
+Every test above asks about these checkpoints, not their recipes: pooled over training seeds, the runs of one seed
+are not independent of each other (a seed that freezes at a start pose freezes on all its repetitions), so the
+run-level p of a pooled comparison is too small when seeds of one recipe spread more than binomial noise (they do:
+session 29's three seeds of one fine-tune timed out 10.2, 3.1 and 9.6 % of 384 runs). When both sides pool at least
+two rows, a last table takes each pooled row (each seed) as one value: its SR, strict SR, CR, TR (%), PE and OE,
+each side's per-seed values and means, Welch's t test over the seeds (df by Welch-Satterthwaite) and the exact
+permutation p over every split of the seeds into the two sides' sizes (whose smallest value is 2 / C(n_A + n_B,
+n_A): 0.1 for three seeds against three). This is the test of a recipe against a recipe, and with a handful of seeds
+it has little power: a difference it does not find is not shown to be absent.
 """
 
 from __future__ import annotations
 
 import argparse
 import gzip
+import itertools
 import json
 import math
 from collections import defaultdict
@@ -133,7 +144,9 @@ def load_pooled(spec: str) -> tuple[str, dict]:
                 f"{spec}: the pooled rows ran different {scenario} protocols (digests {sorted(digests)})"
             )
         runs = [run for e in entries for run in e["row"]["runs"]]
-        out[scenario] = {"protocol": entries[0]["protocol"], "row": {"runs": runs}}
+        # The members' own runs are kept for the seed-level test (``compare_seeds``): one member, one seed.
+        members = [e["row"]["runs"] for e in entries]
+        out[scenario] = {"protocol": entries[0]["protocol"], "row": {"runs": runs}, "members": members}
     return POOL_SEPARATOR.join(names), out
 
 
@@ -309,6 +322,147 @@ def compare_errors(a: dict, b: dict, resamples: int = 4000, seed: int = 0) -> li
     return out
 
 
+def _betacf(a: float, b: float, x: float) -> float:
+    """Continued fraction of the incomplete beta function (modified Lentz evaluation), for ``incomplete_beta``."""
+    tiny, eps = 1e-300, 1e-15
+
+    def guard(v: float) -> float:
+        return tiny if abs(v) < tiny else v
+
+    c, d = 1.0, 1.0 / guard(1.0 - (a + b) * x / (a + 1.0))
+    h = d
+    for m in range(1, 1000):
+        for numerator in (
+            m * (b - m) * x / ((a + 2 * m - 1.0) * (a + 2 * m)),  # even step
+            -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1.0)),  # odd step
+        ):
+            d = 1.0 / guard(1.0 + numerator * d)
+            c = guard(1.0 + numerator / c)
+            h *= d * c
+        if abs(d * c - 1.0) < eps:
+            return h
+    raise ArithmeticError(f"incomplete beta continued fraction did not converge (a={a}, b={b}, x={x})")
+
+
+def incomplete_beta(a: float, b: float, x: float) -> float:
+    """Regularized incomplete beta function I_x(a, b) for a, b > 0 and 0 <= x <= 1 (SciPy's ``betainc``)."""
+    if not (a > 0 and b > 0 and 0.0 <= x <= 1.0):
+        raise ValueError(f"incomplete_beta needs a, b > 0 and 0 <= x <= 1, got a={a}, b={b}, x={x}")
+    if x in (0.0, 1.0):
+        return x
+    front = math.exp(
+        math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)
+    )
+    # The fraction converges fast on the side of the mean a / (a + b); the other side goes through the symmetry
+    # I_x(a, b) = 1 - I_{1-x}(b, a).
+    if x < (a + 1.0) / (a + b + 2.0):
+        return front * _betacf(a, b, x) / a
+    return 1.0 - front * _betacf(b, a, 1.0 - x) / b
+
+
+def student_t_two_sided_p(t: float, df: float) -> float:
+    """P(|T| >= |t|) for Student's t with ``df`` (> 0, not necessarily whole) degrees of freedom."""
+    if not df > 0:
+        raise ValueError(f"degrees of freedom must be > 0, got {df}")
+    return incomplete_beta(df / 2.0, 0.5, df / (df + t * t))
+
+
+def welch_t_test(xa: list[float], xb: list[float]) -> tuple[float | None, float | None, float | None]:
+    """Welch's unequal-variance t test of two samples (at least two values each): (t, df, two-sided p).
+
+    t = (mean B - mean A) / sqrt(var A / n_A + var B / n_B) with sample variances, df by Welch-Satterthwaite.
+    When both samples have no spread the test is undefined and (None, None, None) is returned.
+    """
+    if len(xa) < 2 or len(xb) < 2:
+        raise ValueError(f"Welch's test needs at least two values a side, got {len(xa)} and {len(xb)}")
+    a, b = np.asarray(xa, dtype=float), np.asarray(xb, dtype=float)
+    va, vb = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
+    if va + vb == 0.0:
+        return None, None, None
+    t = float((b.mean() - a.mean()) / math.sqrt(va + vb))
+    df = float((va + vb) ** 2 / (va**2 / (a.size - 1) + vb**2 / (b.size - 1)))
+    return t, df, student_t_two_sided_p(t, df)
+
+
+def label_permutation_p(xa: list[float], xb: list[float]) -> float:
+    """Exact two-sided p of the permutation test of the difference of means over every split of the pooled values
+    into groups of A's and B's sizes (each member, a training seed, is the unit).
+
+    The smallest p it can give is 2 / C(n_A + n_B, n_A) for the two most extreme splits: 0.1 for three seeds a side,
+    so three seeds against three can never reach p < 0.05 on this test.
+    """
+    values = np.asarray([*xa, *xb], dtype=float)
+    n, k = values.size, len(xa)
+    if k < 1 or n - k < 1:
+        raise ValueError("the permutation test needs at least one value a side")
+    observed = abs(float(np.mean(xb)) - float(np.mean(xa)))
+    total = values.sum()
+    splits = list(itertools.combinations(range(n), k))
+    stats = [abs((total - values[list(s)].sum()) / (n - k) - values[list(s)].sum() / k) for s in splits]
+    return float(np.mean([st >= observed - 1e-12 for st in stats]))
+
+
+def member_figures(runs: list[dict]) -> dict[str, float | None]:
+    """One member's (a training seed's) headline rates in % and its PE / OE means over successes (None when it has
+    no success): the values the seed-level test compares."""
+    records = [RunRecord.from_dict(d) for d in runs]
+    out: dict[str, float | None] = {
+        what: 100.0 * sum(bool(event(r)) for r in records) / len(records) for what, event in _EVENTS.items()
+    }
+    for label, field in ERRORS:
+        xs = [d[field] for d in runs if d.get("success")]
+        out[label] = float(np.mean(xs)) if xs else None
+    return out
+
+
+def compare_seeds(a: dict, b: dict) -> list[dict]:
+    """The seed-level comparison of two ``load_pooled`` scenario entries: each pooled row (each training seed) is
+    one value, so the spread between seeds of a recipe enters the test, which the run-level tests leave out.
+
+    Returns [{"what", "a", "b", "mean_a", "mean_b", "t", "df", "p_welch", "p_permutation"}, ...] for SR, strict SR,
+    CR, TR (in %), PE and OE, with each side's per-member values; empty when either side has fewer than two members
+    (no spread to estimate). A figure some member lacks (PE / OE of a member without a success) gets None tests.
+    """
+    members_a, members_b = a.get("members", [a["row"]["runs"]]), b.get("members", [b["row"]["runs"]])
+    if len(members_a) < 2 or len(members_b) < 2:
+        return []
+    fa, fb = [member_figures(m) for m in members_a], [member_figures(m) for m in members_b]
+    out = []
+    for what in (*_HEADLINE, *(label for label, _ in ERRORS)):
+        xa, xb = [f[what] for f in fa], [f[what] for f in fb]
+        entry: dict = {"what": what, "a": xa, "b": xb}
+        if any(x is None for x in (*xa, *xb)):
+            entry.update(mean_a=None, mean_b=None, t=None, df=None, p_welch=None, p_permutation=None)
+        else:
+            t, df, p = welch_t_test(xa, xb)
+            entry.update(
+                mean_a=float(np.mean(xa)),
+                mean_b=float(np.mean(xb)),
+                t=t,
+                df=df,
+                p_welch=p,
+                p_permutation=label_permutation_p(xa, xb),
+            )
+        out.append(entry)
+    return out
+
+
+def seeds_markdown(name_a: str, name_b: str, rows: list[dict]) -> str:
+    lines = [
+        f"| seed level (one value per pooled row) | {name_a} | {name_b} | mean A | mean B | Welch p (df) "
+        "| permutation p |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        digits = 2 if r["what"] in _HEADLINE else 3
+        per = [" / ".join("-" if x is None else f"{x:.{digits}f}" for x in r[side]) for side in ("a", "b")]
+        means = ["-" if r[k] is None else f"{r[k]:.{digits}f}" for k in ("mean_a", "mean_b")]
+        welch = "-" if r["p_welch"] is None else f"{r['p_welch']:.2g} ({r['df']:.1f})"
+        perm = "-" if r["p_permutation"] is None else f"{r['p_permutation']:.2g}"
+        lines.append(f"| {r['what']} | {per[0]} | {per[1]} | {means[0]} | {means[1]} | {welch} | {perm} |")
+    return "\n".join(lines) + "\n"
+
+
 def _fmt(x: float | None, sign: str = "") -> str:
     """Three decimals (``sign="+"``: signed), or "-" for a missing figure."""
     return "-" if x is None else f"{x:{sign}.3f}"
@@ -382,13 +536,16 @@ def main(argv: list[str] | None = None) -> int:
             for s in scenarios
         }
         errors = {s: compare_errors(a[s], b[s], args.resamples, args.bootstrap_seed) for s in scenarios}
+        seeds = {s: compare_seeds(a[s], b[s]) for s in scenarios}
     except ValueError as exc:
         raise SystemExit(f"error: {exc}") from None
     for s, rows in result.items():
         print(markdown(name_a, name_b, s, rows))
         print(errors_markdown(name_a, name_b, errors[s]))
+        if seeds[s]:
+            print(seeds_markdown(name_a, name_b, seeds[s]))
     if args.json:
-        payload = {"a": args.a, "b": args.b, "scenarios": result, "errors": errors}
+        payload = {"a": args.a, "b": args.b, "scenarios": result, "errors": errors, "seeds": seeds}
         args.json.write_text(json.dumps(payload, indent=1))
     return 0
 
