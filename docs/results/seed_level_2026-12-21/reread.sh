@@ -15,4 +15,5 @@ N=$R/near_slot_round_2026-12-21
 python -m lerobot_parkformer.benchmark.compare $(DRAWS perpendicular) $N/table_n29a_perpendicular.json.gz+$N/table_n29b_perpendicular.json.gz+$N/table_n29c_perpendicular.json.gz --json $O/compare_draws_vs_n29abc_perpendicular.json > /dev/null
 D=$R/keyframe_dose_2026-12-18; S=$R/soup_keyframe_2026-12-18
 python -m lerobot_parkformer.benchmark.compare $D/table_k5_parallel.json.gz+$D/table_k5s_parallel.json.gz $R/fixed_rounds_2026-12-18/table_b1l_parallel.json.gz+$S/table_b1ls_parallel.json.gz --scenario parallel --json $O/compare_k5pair_vs_b1lpair_parallel.json > /dev/null
+python -m lerobot_parkformer.benchmark.compare $S/table_k1_parallel.json.gz+$S/table_k1s_parallel.json.gz $R/fixed_rounds_2026-12-18/table_b1l_parallel.json.gz+$S/table_b1ls_parallel.json.gz --scenario parallel --json $O/compare_k1pair_vs_b1lpair_parallel.json > /dev/null
 echo done
