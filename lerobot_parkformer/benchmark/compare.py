@@ -396,10 +396,10 @@ def label_permutation_p(xa: list[float], xb: list[float]) -> float:
     if k < 1 or n - k < 1:
         raise ValueError("the permutation test needs at least one value a side")
     observed = abs(float(np.mean(xb)) - float(np.mean(xa)))
-    total = values.sum()
-    splits = list(itertools.combinations(range(n), k))
-    stats = [abs((total - values[list(s)].sum()) / (n - k) - values[list(s)].sum() / k) for s in splits]
-    return float(np.mean([st >= observed - 1e-12 for st in stats]))
+    # The sum of the values put on A's side, for every split; B's side holds the rest.
+    sums_a = np.array([values[list(split)].sum() for split in itertools.combinations(range(n), k)])
+    stats = np.abs((values.sum() - sums_a) / (n - k) - sums_a / k)
+    return float(np.mean(stats >= observed - 1e-12))
 
 
 def member_figures(runs: list[dict]) -> dict[str, float | None]:
