@@ -74,6 +74,21 @@ def test_settings_roundtrip_and_fingerprint() -> None:
     assert RecordSettings.from_dict(lanes.to_dict()) == lanes and lanes.fingerprint() != s.fingerprint()
     with pytest.raises(ValueError, match="lane_end_prob"):
         RecordSettings(lane_end_prob=-0.1)
+    # The lane end's side too: left out at "any", round-trips and changes the fingerprint when set.
+    assert "lane_end_side" not in lanes.to_dict()
+    ahead = RecordSettings(
+        episodes=6,
+        scenarios=("parallel",),
+        image_size=(64, 96),
+        depth=True,
+        lane_end_prob=0.5,
+        lane_end_side="ahead",
+    )
+    assert RecordSettings.from_dict(ahead.to_dict()) == ahead and ahead.fingerprint() != lanes.fingerprint()
+    with pytest.raises(ValueError, match="lane_end_side"):
+        RecordSettings(lane_end_prob=0.5, lane_end_side="left")
+    with pytest.raises(ValueError, match="lane_end_prob > 0"):
+        RecordSettings(lane_end_side="ahead")
     # So are the start options.
     assert "start_distance" not in s.to_dict() and "start_side" not in s.to_dict()
     starts = RecordSettings(episodes=6, start_distance=(6.5, 8.5), start_side="ahead")

@@ -142,8 +142,11 @@ def _making_text(info: dict[str, Any]) -> str:
         "base_seed": settings["seed"],
     }
     lane_end = settings.get("lane_end_prob", 0.0)
+    where_end = {"any": "ahead of or behind", "ahead": "ahead of", "behind": "behind"}[
+        settings.get("lane_end_side", "any")
+    ]
     lane_ends = (
-        f"\n- street: a planter closes the parking lane right ahead of or behind the target slot with probability "
+        f"\n- street: a planter closes the parking lane right {where_end} the target slot with probability "
         f"{lane_end:g} (training-time randomisation)"
         if lane_end
         else ""

@@ -20,7 +20,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from gym_parking.layout import START_SIDES, check_start_options
+from gym_parking.layout import LANE_END_SIDES, START_SIDES, check_start_options
 
 from .settings import DEFAULT_REPO_ID, PAPER_EPISODES, SCENARIOS, QualityFilter, RecordSettings
 
@@ -158,6 +158,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=0.0,
         help="street only: probability that a planter closes the parking lane right ahead of or behind the target "
         "slot (a training-time randomisation; default 0, the protocol's fixed street)",
+    )
+    rec.add_argument(
+        "--lane-end-side",
+        choices=LANE_END_SIDES,
+        default=RecordSettings.lane_end_side,
+        help="with --lane-end-prob: which end the planter closes (default any: a fair coin; ahead: from the "
+        "target's front edge on, the geometry of the street's held-out slot 5)",
     )
     rec.add_argument(
         "--start-distance",
@@ -344,6 +351,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
         dagger_takeover_steps=args.dagger_takeover_steps,
         dagger_replan_moving=args.dagger_replan_moving,
         lane_end_prob=args.lane_end_prob,
+        lane_end_side=args.lane_end_side,
         start_distance=args.start_distance,
         start_side=args.start_side,
         expert_opening_margin=args.expert_opening_margin,

@@ -71,7 +71,10 @@ def make_env(scenario: str, settings: RecordSettings) -> ParkingEnv:
         bev_resolution=BEV_GT_SPEC.resolution,
         max_pedestrians=settings.max_pedestrians,
         slot_split=settings.slot_split,
-        layout_kwargs={"par_lane_end_prob": settings.lane_end_prob},
+        layout_kwargs={
+            "par_lane_end_prob": settings.lane_end_prob,
+            "par_lane_end_side": settings.lane_end_side,
+        },
         start_distance=settings.start_distance,
         start_side=settings.start_side,
         pedestrian_traffic=settings.pedestrian_traffic(),

@@ -14,7 +14,7 @@ from importlib import metadata
 from typing import Any
 
 from gym_parking.features import IMAGE_SIZE, MAX_PEDESTRIANS
-from gym_parking.layout import START_DISTANCE, check_start_options
+from gym_parking.layout import LANE_END_SIDES, START_DISTANCE, check_start_options
 from gym_parking.pedestrians import PedestrianTraffic
 
 DEFAULT_REPO_ID = "lerobot_parkformer/parking_expert"
@@ -33,6 +33,7 @@ FORMAT_VERSION = 1
 
 _LATER_FIELDS: dict[str, Any] = {
     "lane_end_prob": 0.0,
+    "lane_end_side": "any",
     "start_distance": list(START_DISTANCE),
     "start_side": "any",
     "expert_opening_margin": None,
@@ -126,6 +127,9 @@ class RecordSettings:
     """Street only: probability that a planter closes the parking lane right beside the target slot, ahead of it or
     behind it (a fair coin; ``LayoutOptions.par_lane_end_prob``), so that training slots also see a lane end
     directly ahead or behind."""
+    lane_end_side: str = "any"
+    """Which end such a planter closes: ``any`` (the fair coin), ``ahead`` (from the target's front edge on, the
+    held-out slot 5's geometry) or ``behind`` (``LayoutOptions.par_lane_end_side``)."""
     start_distance: tuple[float, float] = START_DISTANCE
     """Range of the start pose's distance to the slot centre, m (``ParkingEnv.start_distance``; default the
     world's 4-10 m band). A training-time option, like ``start_side``, for oversampling one kind of start."""
@@ -168,6 +172,10 @@ class RecordSettings:
             raise ValueError("driver='dagger' and dagger_policy (the checkpoint that drives) go together")
         if not (0.0 <= self.lane_end_prob <= 1.0):
             raise ValueError(f"lane_end_prob must be in [0, 1], got {self.lane_end_prob}")
+        if self.lane_end_side not in LANE_END_SIDES:
+            raise ValueError(f"lane_end_side must be one of {LANE_END_SIDES}, got {self.lane_end_side!r}")
+        if self.lane_end_side != "any" and self.lane_end_prob == 0.0:
+            raise ValueError("lane_end_side needs lane_end_prob > 0 (no planter is drawn otherwise)")
         check_start_options(self.start_distance, self.start_side)
         self.pedestrian_traffic().check(self.max_pedestrians)
         m = self.expert_opening_margin

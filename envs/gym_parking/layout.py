@@ -23,6 +23,8 @@ from .vehicle import VehicleParams
 
 SCENARIOS: tuple[str, ...] = ("perpendicular", "parallel")
 SLOT_SPLITS: tuple[str, ...] = ("train", "eval", "all")
+LANE_END_SIDES: tuple[str, ...] = ("any", "ahead", "behind")
+"""Which end of the street a drawn lane-end planter closes (``LayoutOptions.par_lane_end_side``)."""
 
 KIND_VEHICLE = "vehicle"
 KIND_OBSTACLE = "obstacle"
@@ -108,6 +110,10 @@ class LayoutOptions:
     A training-time randomisation: with the even/odd split no training slot has the street's end planter directly
     ahead, which only the held-out slot 5 has (``docs/benchmark.md``, session 4). 0 = the fixed street (the
     protocol's world); the draws are made only when it is above 0, so the fixed street's seeds are unchanged."""
+    par_lane_end_side: str = "any"
+    """Street only, with ``par_lane_end_prob`` > 0: which end a drawn planter closes, ``ahead`` (from the target's
+    front edge on: the held-out slot 5's geometry), ``behind`` (up to its rear edge) or ``any`` (the fair coin).
+    The coin is drawn whatever this is, so the rest of a seed's scene is the same for every value."""
 
     def __post_init__(self) -> None:
         if self.scenario not in SCENARIOS:
@@ -119,6 +125,10 @@ class LayoutOptions:
             raise ValueError(f"occupancy must satisfy 0 <= low <= high <= 1, got {self.occupancy}.")
         if not (0.0 <= self.par_lane_end_prob <= 1.0):
             raise ValueError(f"par_lane_end_prob must be in [0, 1], got {self.par_lane_end_prob}.")
+        if self.par_lane_end_side not in LANE_END_SIDES:
+            raise ValueError(
+                f"Unknown par_lane_end_side {self.par_lane_end_side!r}; expected one of {LANE_END_SIDES}."
+            )
         if self.perp_rows != 4 and self.scenario == "perpendicular":
             raise ValueError("The perpendicular lot has exactly 4 rows (two double-sided aisles).")
 
@@ -270,6 +280,8 @@ def _close_lane_ends(
     n = len(slots)
     close = rng.random() < opts.par_lane_end_prob
     ahead = rng.random() < 0.5
+    if opts.par_lane_end_side != "any":
+        ahead = opts.par_lane_end_side == "ahead"
     first, last = 0, n - 1
     ln, sw = opts.par_slot_length, opts.par_slot_width
     boxes = []
