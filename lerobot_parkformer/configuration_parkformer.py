@@ -192,6 +192,18 @@ class ParkformerConfig(PreTrainedConfig):
     (Wen et al., 2021). Needs the dataset's ``observation.state`` statistics, as ``go_loss_weight``. 1 = off."""
     steer_change_threshold: float = 0.25
     """Steer distance (fraction of full lock, in (0, 2]) above which a sample is a steering keyframe."""
+    brake_onset_loss_weight: float = 1.0
+    """Weight of the control loss on brake onsets, the pedal's keyframes: samples whose first target pedal is a full
+    brake while the ego moves (|speed| >= ``standstill_speed``) and is not yet decelerating by more than
+    ``brake_onset_decel`` (``observation.state`` entries 0 and 1: speed and longitudinal acceleration). The
+    acceleration carries the last pedal, so "brake because braking" predicts every frame of a stop but its first;
+    a cloned policy misses the first full brake before a walker (session 6: 28 % of yield onsets) and, on the
+    street, before the planter (session 31's traces). Unlike ``yield_loss_weight`` it leaves sustained holds at
+    their weight, the frames that taught session 6's freezes. Needs the dataset's ``observation.state``
+    statistics, as ``go_loss_weight``. 1 = off."""
+    brake_onset_decel: float = 2.5
+    """Deceleration (m/s^2 against the direction of travel, > 0) at or above which a moving ego already brakes, so
+    its full-brake target is no onset (full brake gives 5, coasting 0.3: ``VehicleParams``)."""
     start_loss_weight: float = 1.0
     """Weight of the control loss on an episode's first ``start_loss_seconds`` (the batch's ``timestamp``): the
     moments the expert chooses its manoeuvre (on the street: turn in at once, or first swing out or back up
@@ -268,6 +280,7 @@ class ParkformerConfig(PreTrainedConfig):
             "go_loss_weight",
             "start_loss_weight",
             "steer_change_loss_weight",
+            "brake_onset_loss_weight",
         ):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
@@ -292,6 +305,8 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(f"standstill_speed must be > 0, got {self.standstill_speed}")
         if not 0 < self.steer_change_threshold <= 2:
             raise ValueError(f"steer_change_threshold must be in (0, 2], got {self.steer_change_threshold}")
+        if not (math.isfinite(self.brake_onset_decel) and self.brake_onset_decel > 0):
+            raise ValueError(f"brake_onset_decel must be a finite number > 0, got {self.brake_onset_decel}")
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:

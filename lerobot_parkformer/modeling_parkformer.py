@@ -735,8 +735,8 @@ class ParkformerPolicy(PreTrainedPolicy):
 
     def _sample_weights(self, batch: dict[str, Tensor], actions: Tensor) -> Tensor:
         """Per-sample weight (B,) of the control loss: the product of ``hold_loss_weight``,
-        ``near_pedestrian_loss_weight``, ``yield_loss_weight``, ``go_loss_weight`` and ``start_loss_weight`` where
-        each applies (see the config).
+        ``near_pedestrian_loss_weight``, ``yield_loss_weight``, ``go_loss_weight``, ``steer_change_loss_weight``,
+        ``brake_onset_loss_weight`` and ``start_loss_weight`` where each applies (see the config).
 
         actions: (B, T+1, 3) the target chunk in env units.
         """
@@ -749,6 +749,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             and cfg.go_loss_weight == 1.0
             and cfg.start_loss_weight == 1.0
             and cfg.steer_change_loss_weight == 1.0
+            and cfg.brake_onset_loss_weight == 1.0
         ):
             return weight
         brake = actions[..., 0] <= float(self.model.tokenizer.axis_values(0).min()) + 1e-6  # (B, T+1)
@@ -779,6 +780,14 @@ class ParkformerPolicy(PreTrainedPolicy):
             )
             keyframe = (actions[:, 0, 1] - wheel).abs() > cfg.steer_change_threshold
             weight = torch.where(keyframe, weight * cfg.steer_change_loss_weight, weight)
+        if cfg.brake_onset_loss_weight != 1.0:
+            speed = self._raw_state_entry(batch, 0, "brake_onset_loss_weight")  # m/s, signed
+            accel = self._raw_state_entry(batch, 1, "brake_onset_loss_weight")  # m/s^2 along the heading
+            moving = speed.abs() >= cfg.standstill_speed
+            # Deceleration against the direction of travel (reversing: a positive acceleration slows the car).
+            braking_already = -accel * torch.sign(speed) >= cfg.brake_onset_decel
+            onset = brake[:, 0] & moving & ~braking_already
+            weight = torch.where(onset, weight * cfg.brake_onset_loss_weight, weight)
         if cfg.start_loss_weight != 1.0:
             if "timestamp" not in batch:
                 raise ValueError(

@@ -52,6 +52,8 @@ _TRAINING_ONLY_FIELDS = {
     "standstill_speed",
     "steer_change_loss_weight",
     "steer_change_threshold",
+    "brake_onset_loss_weight",
+    "brake_onset_decel",
     "yield_radius_m",
     "ped_loss_weight",
     "ped_teacher_forcing",

@@ -366,6 +366,41 @@ def test_steer_change_loss_weight_reweights_samples_where_the_command_leaves_the
         tiny_config(steer_change_loss_weight=-1.0)
 
 
+def test_brake_onset_loss_weight_reweights_the_first_full_brake_of_a_moving_car():
+    policy = _policy_with_state_stats([0.5, 0.0, 0.0, 0.5], [2.0, 1.5, 1.0, 0.5])
+    batch = synthetic_batch(5, bins=policy.config.action_bins)
+    batch[ACTION][:, :, 0] = 0.5
+    batch[ACTION][:4, 0, 0] = -1.0  # samples 0-3 ask for a full brake now, sample 4 for throttle
+    speed = torch.tensor([2.0, 2.0, -1.5, 0.0, 2.0])  # m/s; sample 2 reverses, sample 3 stands
+    accel = torch.tensor([0.5, -5.0, -1.0, 0.0, 0.0])  # m/s^2; sample 1 already brakes hard
+    batch[OBS_STATE][:, 0] = (speed - 0.5) / 2.0
+    batch[OBS_STATE][:, 1] = (accel - 0.0) / 1.5
+    per_sample = _per_sample_ctrl_loss(policy, batch)
+    policy.config.brake_onset_loss_weight = 4.0
+    _, info = policy.forward(batch)
+    # Onsets: sample 0 (moving forward, accelerating), sample 2 (reversing; -1 m/s^2 along the heading speeds a
+    # reversing car up). Not: sample 1 (decelerating at 5 m/s^2 already), 3 (standing), 4 (no brake).
+    expected = (
+        4.0 * per_sample[0] + per_sample[1] + 4.0 * per_sample[2] + per_sample[3] + per_sample[4]
+    ) / 11.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    # A reversing car slowing down (positive acceleration) at 3 m/s^2 already brakes: no onset.
+    batch[OBS_STATE][2, 1] = (3.0 - 0.0) / 1.5
+    policy.config.brake_onset_loss_weight = 1.0
+    per_sample = _per_sample_ctrl_loss(policy, batch)  # the state is an input: the losses change with it
+    policy.config.brake_onset_loss_weight = 4.0
+    _, info = policy.forward(batch)
+    expected = (4.0 * per_sample[0] + per_sample[1] + per_sample[2] + per_sample[3] + per_sample[4]) / 8.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    blind = ParkformerPolicy(tiny_config(brake_onset_loss_weight=4.0))
+    with pytest.raises(ValueError, match="brake_onset_loss_weight needs the dataset's observation.state"):
+        blind.forward(batch)
+    with pytest.raises(ValueError, match="brake_onset_decel"):
+        tiny_config(brake_onset_decel=0.0)
+    with pytest.raises(ValueError, match="brake_onset_loss_weight must be >= 0"):
+        tiny_config(brake_onset_loss_weight=-1.0)
+
+
 def test_start_loss_weight_reweights_the_first_second_of_an_episode():
     torch.manual_seed(0)
     policy = _policy()
