@@ -1,6 +1,6 @@
 """Print one protocol run step by step: the car's pose, speed, the policy's executed control and the expert's label.
 
-    OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1 python docs/results/lane_ahead_2026-12-21/trace_run.py \\
+    OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1 python bench/trace_run.py \\
         lerobot_parkformer/pretrained/parkformer_bev_opening_cpu --scenario parallel --run 296 --every 5
 
 ``--run`` indexes ``make_runs(scenario)`` (order: slot, start pose, repetition; street slot 5 pose 5 repetition 0
