@@ -31,6 +31,8 @@ class LabelledRun:
     """(T, 3) the policy's control (executed)."""
     guard: np.ndarray
     """(T,) bool, the expert's pedestrian guard held on this step."""
+    pose: np.ndarray
+    """(T, 3) the ego centre's world pose (x m, y m, yaw rad) the step acted on."""
     go_prob: np.ndarray | None = None
     """(T,) the policy's probability of a throttle as its next pedal, on standing steps (NaN elsewhere); only with
     ``go_prob=True``."""
@@ -75,11 +77,13 @@ def labelled_runs(
         driver.seed_episode(run.seed)
         obs, info = env.reset(seed=run.seed, options=run.reset_options())
         driver.reset(env)
-        speed, label, action, guard, probs, vprobs = [], [], [], [], [], []
+        speed, label, action, guard, pose, probs, vprobs = [], [], [], [], [], [], []
         done = False
         while not done:
             holds = driver.expert.holds
             speed.append(float(obs["agent_pos"][0]))
+            ego = env.unwrapped.ego
+            pose.append((ego.x, ego.y, ego.yaw))
             standing = abs(speed[-1]) < standing_speed
             if go_prob:
                 probs.append(driver.policy_go_probability(obs) if standing else float("nan"))
@@ -103,6 +107,7 @@ def labelled_runs(
             label=np.array(label),
             action=np.array(action),
             guard=np.array(guard, dtype=bool),
+            pose=np.array(pose, dtype=np.float64),
             go_prob=np.array(probs) if go_prob else None,
             go_prob_variants=np.array(vprobs, dtype=np.float64).reshape(len(action), -1)
             if variants

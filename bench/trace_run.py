@@ -4,8 +4,8 @@
         lerobot_parkformer/pretrained/parkformer_bev_opening_cpu --scenario parallel --run 296 --every 5
 
 ``--run`` indexes ``make_runs(scenario)`` (order: slot, start pose, repetition; street slot 5 pose 5 repetition 0
-is 296). The policy drives alone (the DAgger driver at expert share 0); the expert labels every step from the
-policy's own states, as ``bench/labelled_rollouts.py``. Controls are [throttle/brake, steer, reverse].
+is 296). The policy drives alone while the expert labels every step from the policy's own states: the loop of
+``bench/labelled_rollouts.py``. Controls are [throttle/brake, steer, reverse].
 """
 
 from __future__ import annotations
@@ -13,43 +13,34 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
-
-import gym_parking  # noqa: F401
-from lerobot_parkformer.benchmark.protocol import make_runs
-from lerobot_parkformer.benchmark.runner import env_config_for
-from lerobot_parkformer.dagger import DaggerDriver
 
 
 def trace(checkpoint: Path, scenario: str, index: int, every: int) -> None:
     """Drive run ``index`` and print every ``every``-th step, then the termination."""
-    run = make_runs(scenario)[index]
+    from labelled_rollouts import labelled_runs
+
+    from lerobot_parkformer.benchmark.protocol import make_runs
+    from lerobot_parkformer.benchmark.runner import env_config_for
+
+    n_runs = len(make_runs(scenario))
+    if not 0 <= index < n_runs:
+        raise SystemExit(f"--run must be in 0..{n_runs - 1} for {scenario}, got {index}")
+    fps = env_config_for(checkpoint, scenario).fps
+    lr = next(labelled_runs(checkpoint, scenario, every=n_runs, offset=index))
+    run = lr.run
     print(
         f"run {index}: slot {run.target_slot}, start pose {run.start_pose_index} {run.start_pose}, "
         f"repetition {run.repetition}, seed {run.seed}"
     )
-    driver = DaggerDriver(checkpoint, expert_share=0.0)
-    cfg = env_config_for(checkpoint, scenario)
-    env = gym.make(cfg.gym_id, disable_env_checker=cfg.disable_env_checker, **cfg.gym_kwargs)
-    driver.seed_episode(run.seed)
-    obs, info = env.reset(seed=run.seed, options=run.reset_options())
-    driver.reset(env)
-    step, done = 0, False
-    while not done:
-        label = driver.act(obs)
-        action = driver.executed_action()
-        if step % every == 0:
-            ego = env.unwrapped.ego
-            print(
-                f"t {step / 10:4.1f} s  pose ({ego.x:6.2f}, {ego.y:5.2f}, {np.degrees(ego.yaw):6.1f} deg)  "
-                f"v {obs['agent_pos'][0]:+5.2f}  policy [{action[0]:+.2f} {action[1]:+.2f} {action[2]:.0f}]  "
-                f"expert [{label[0]:+.2f} {label[1]:+.2f} {label[2]:.0f}]"
-            )
-        obs, _, terminated, truncated, info = env.step(action)
-        step += 1
-        done = terminated or truncated or step >= int(cfg.episode_length)
-    print(f"end: {info.get('termination') or 'timeout'} {info.get('collided_with') or ''} after {step} steps")
+    for step in range(0, len(lr.action), every):
+        (x, y, yaw), action, label = lr.pose[step], lr.action[step], lr.label[step]
+        print(
+            f"t {step / fps:4.1f} s  pose ({x:6.2f}, {y:5.2f}, {np.degrees(yaw):6.1f} deg)  "
+            f"v {lr.speed[step]:+5.2f}  policy [{action[0]:+.2f} {action[1]:+.2f} {action[2]:.0f}]  "
+            f"expert [{label[0]:+.2f} {label[1]:+.2f} {label[2]:.0f}]"
+        )
+    print(f"end: {lr.termination} {lr.info.get('collided_with') or ''} after {len(lr.action)} steps")
 
 
 def main() -> None:

@@ -10,7 +10,7 @@ import pytest
 
 import gym_parking
 from gym_parking.env import ParkingEnv, slot_errors
-from gym_parking.layout import PLANTER_COLOUR, LayoutOptions, make_scene, sample_start, split_slots
+from gym_parking.layout import PLANTER_COLOUR, LayoutOptions, Scene, make_scene, sample_start, split_slots
 from gym_parking.pedestrians import Pedestrian, PedestrianTracker, PedestrianTraffic, step_pedestrian
 from gym_parking.vehicle import FORWARD, REVERSE, VehicleParams, VehicleState, step_vehicle
 
@@ -127,30 +127,30 @@ def test_lane_end_planters_close_the_street_beside_the_target() -> None:
 
 
 def test_lane_end_side_forces_the_planter_ahead_and_keeps_the_rest_of_the_scene() -> None:
-    def planter_side(opts: LayoutOptions, seed: int, target: int) -> tuple[str, list]:
+    def planter_side(opts: LayoutOptions, seed: int, target: int) -> tuple[str, Scene]:
         scene = make_scene(opts, np.random.default_rng(seed), target_index=target)
         extra = [p for p in scene.boxes if p.color == PLANTER_COLOUR][2:]
         side = "none" if not extra else ("ahead" if extra[0].x > scene.target.x else "behind")
-        return side, scene.boxes
+        return side, scene
 
     coin = LayoutOptions(scenario="parallel", par_lane_end_prob=1.0)
     coin_sides = set()
     for seed in range(16):
         for target in (0, 2, 4):  # the training slots: none is the street's last, so "ahead" always fits
-            side, boxes = planter_side(coin, seed, target)
+            side, scene = planter_side(coin, seed, target)
             coin_sides.add(side)
-            ahead_side, ahead_boxes = planter_side(
+            ahead_side, ahead = planter_side(
                 LayoutOptions(scenario="parallel", par_lane_end_prob=1.0, par_lane_end_side="ahead"),
                 seed,
                 target,
             )
             assert ahead_side == "ahead"
             if side == "ahead":  # the coin agreed: the scene is the same, box for box
-                assert ahead_boxes == boxes
+                assert ahead.boxes == scene.boxes
             front = (
-                18.25 + 6.5 * target + 6.5 / 2
-            )  # the target's front edge (slot 0 at x = 18.25, 6.5 m slots)
-            assert all(b.x < front for b in ahead_boxes if b.kind == "vehicle")  # nobody parks on the planter
+                ahead.target.x + ahead.target.length / 2
+            )  # the target's front edge, where the planter starts
+            assert all(b.x < front for b in ahead.boxes if b.kind == "vehicle")  # nobody parks on the planter
             behind_side, _ = planter_side(
                 LayoutOptions(scenario="parallel", par_lane_end_prob=1.0, par_lane_end_side="behind"),
                 seed,
