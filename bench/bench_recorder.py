@@ -30,7 +30,7 @@ os.environ.setdefault("SVT_LOG", "1")
 from lerobot.datasets.lerobot_dataset import LeRobotDataset  # noqa: E402
 
 from gym_parking.env import TASK_DESCRIPTIONS  # noqa: E402
-from parking_dataset.drivers import make_driver  # noqa: E402
+from parking_dataset.drivers import driver_for  # noqa: E402
 from parking_dataset.episode import make_env, rollout  # noqa: E402
 from parking_dataset.record import RecordOptions, record_dataset  # noqa: E402
 from parking_dataset.settings import FPS, ROBOT_TYPE, RecordSettings  # noqa: E402
@@ -56,7 +56,7 @@ def bench_recorder(settings: RecordSettings, workers: int, out: Path) -> tuple[f
 def simulate(settings: RecordSettings, root: Path) -> tuple[list[tuple[str, list[dict]]], float, int]:
     """Drive the recorded episodes again (same seeds) and keep their frames; returns (episodes, seconds, frames)."""
     records = json.loads((root / "meta" / "parking_episodes.json").read_text())["episodes"]
-    driver = make_driver(settings.driver)
+    driver = driver_for(settings)
     envs = {}
     episodes = []
     t0 = time.perf_counter()

@@ -188,6 +188,15 @@ def test_expert_driver_takes_the_opening_margin() -> None:
         make_driver("expert", replan_while_moving=True)
 
 
+def test_driver_for_carries_every_driver_setting() -> None:
+    from parking_dataset.drivers import driver_for
+
+    # The settings' margin reaches the expert (the recorder's workers and bench_recorder build the driver here).
+    wide = driver_for(RecordSettings(expert_opening_margin=0.5))
+    assert wide.config.parallel[0].opening_margin == 0.5
+    assert driver_for(RecordSettings()).config.parallel[0].opening_margin is None
+
+
 def test_manifest_refuses_other_settings(tmp_path) -> None:
     store = ShardStore(tmp_path / "ds")
     store.open(RecordSettings(episodes=4), 2, "a/b")

@@ -318,7 +318,7 @@ def _root(args: argparse.Namespace) -> Path:
 
 
 def _cmd_record(args: argparse.Namespace) -> int:
-    from .drivers import ExpertUnavailableError, make_driver
+    from .drivers import ExpertUnavailableError, driver_for
     from .publish import PublishError, check_can_publish, push_dataset
     from .record import RecordingInterrupted, RecordOptions, record_dataset
     from .validate import validate_dataset
@@ -366,15 +366,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
             print(f"error: --push-to-hub cannot work: {err}", file=sys.stderr)
             return EXIT_PUBLISH
     try:
-        make_driver(
-            settings.driver,
-            settings.dagger_policy,
-            settings.dagger_expert_share,
-            settings.dagger_stall_takeover_s,
-            settings.dagger_takeover_steps,
-            settings.expert_opening_margin,
-            settings.dagger_replan_moving,
-        )  # fail before starting workers when the expert is missing
+        driver_for(settings)  # fail before starting workers when the expert is missing
     except (ExpertUnavailableError, FileNotFoundError, ValueError) as err:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_USAGE

@@ -7,10 +7,14 @@ build their own and so that the name can go into the dataset's metadata.
 from __future__ import annotations
 
 import importlib
+from typing import TYPE_CHECKING
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
 
 from .episode import Driver
+
+if TYPE_CHECKING:
+    from .settings import RecordSettings
 
 EXPERT = "expert"
 DAGGER = "dagger"
@@ -69,3 +73,17 @@ def make_driver(
         raise ValueError(f"Driver must be 'expert' or 'module:callable', got {name!r}")
     factory = getattr(importlib.import_module(module_name), attr)
     return factory()
+
+
+def driver_for(settings: RecordSettings) -> Driver:
+    """The driver a recording's settings name, built with every driver option they carry. The recorder's workers,
+    its up-front check and the benchmarks that re-drive a recording all build it here, so none drops an option."""
+    return make_driver(
+        settings.driver,
+        settings.dagger_policy,
+        settings.dagger_expert_share,
+        settings.dagger_stall_takeover_s,
+        settings.dagger_takeover_steps,
+        settings.expert_opening_margin,
+        settings.dagger_replan_moving,
+    )

@@ -20,7 +20,7 @@ from gym_parking import MAX_EPISODE_STEPS
 from gym_parking.env import TASK_DESCRIPTIONS, ParkingEnv
 from gym_parking.features import BEV_GT_SPEC, lerobot_dataset_features
 
-from .drivers import make_driver
+from .drivers import driver_for
 from .episode import Driver, make_env, rollout
 from .settings import FPS, ROBOT_TYPE, RecordSettings
 from .shards import PROGRESS, SEGMENT_RECORD, Segment, write_json_atomic
@@ -142,15 +142,7 @@ def record_segment(job: SegmentJob) -> dict[str, Any]:
         # DROPS frames when its queue is full: the queue must hold a full episode.
         encoder_queue_maxsize=ENCODER_QUEUE_FRAMES,
     )
-    driver: Driver = make_driver(
-        settings.driver,
-        settings.dagger_policy,
-        settings.dagger_expert_share,
-        settings.dagger_stall_takeover_s,
-        settings.dagger_takeover_steps,
-        settings.expert_opening_margin,
-        settings.dagger_replan_moving,
-    )
+    driver: Driver = driver_for(settings)
     envs: dict[str, ParkingEnv] = {}
     kept: list[dict[str, Any]] = []
     rejected: list[dict[str, Any]] = []
