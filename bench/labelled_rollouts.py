@@ -7,6 +7,7 @@ things from each run.
 
 from __future__ import annotations
 
+import argparse
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,6 +40,17 @@ class LabelledRun:
     go_prob_variants: np.ndarray | None = None
     """(T, V) the same probability with the observation changed by each of ``variants`` (NaN where not standing);
     only with ``variants``."""
+
+
+def add_run_arguments(parser: argparse.ArgumentParser, scenario: str = "perpendicular") -> None:
+    """The protocol-run selection every closed-loop probe takes, as ``labelled_runs`` reads it: ``--scenario``,
+    ``--quick``, ``--every`` and ``--offset``."""
+    parser.add_argument("--scenario", choices=("perpendicular", "parallel"), default=scenario)
+    parser.add_argument("--quick", action="store_true", help="the quick protocol's runs")
+    parser.add_argument("--every", type=int, default=1, help="every n-th protocol run")
+    parser.add_argument(
+        "--offset", type=int, default=0, help="first protocol run (with --every: a share of the runs)"
+    )
 
 
 def labelled_runs(

@@ -201,14 +201,11 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> None:
+    from labelled_rollouts import add_run_arguments
+
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("checkpoint", type=Path)
-    p.add_argument("--scenario", choices=("perpendicular", "parallel"), default="perpendicular")
-    p.add_argument("--quick", action="store_true", help="the quick protocol's runs")
-    p.add_argument("--every", type=int, default=1, help="every n-th protocol run")
-    p.add_argument(
-        "--offset", type=int, default=0, help="first protocol run (with --every: a share of the runs)"
-    )
+    add_run_arguments(p)
     p.add_argument("--window", type=int, default=100, help="last steps of a timeout inspected (100 = 10 s)")
     p.add_argument(
         "--counterfactuals",

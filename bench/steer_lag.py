@@ -138,12 +138,11 @@ def steer_lag_probe(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> None:
+    from labelled_rollouts import add_run_arguments
+
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("checkpoint", type=Path)
-    p.add_argument("--scenario", choices=("perpendicular", "parallel"), default="parallel")
-    p.add_argument("--quick", action="store_true", help="the quick protocol's runs")
-    p.add_argument("--every", type=int, default=1, help="every n-th protocol run")
-    p.add_argument("--offset", type=int, default=0, help="first protocol run")
+    add_run_arguments(p, "parallel")
     p.add_argument("--change", type=float, default=CHANGE)
     p.add_argument("--agree", type=float, default=AGREE)
     p.add_argument("--keep", type=float, default=KEEP)

@@ -188,6 +188,8 @@ def closed_loop_probe(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> None:
+    from labelled_rollouts import add_run_arguments
+
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="probe", required=True)
     f = sub.add_parser("frames", help="predictions on dataset frames with and without pedestrians")
@@ -201,12 +203,7 @@ def main(argv: list[str] | None = None) -> None:
         "closed-loop", help="pedestrian collisions with the expert labelling the policy's states"
     )
     c.add_argument("checkpoint", type=Path)
-    c.add_argument("--scenario", choices=("perpendicular", "parallel"), default="perpendicular")
-    c.add_argument("--quick", action="store_true", help="the quick protocol's runs")
-    c.add_argument("--every", type=int, default=1, help="every n-th protocol run")
-    c.add_argument(
-        "--offset", type=int, default=0, help="first protocol run (with --every: a share of the runs)"
-    )
+    add_run_arguments(c)
     c.add_argument("--window", type=int, default=20, help="steps before the collision inspected")
     for q in (f, c):
         q.add_argument("--output", type=Path, help="write the result as JSON here")
