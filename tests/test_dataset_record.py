@@ -296,3 +296,41 @@ def test_camera_free_settings_need_the_bev() -> None:
         RecordSettings(cameras=False, bev=True, depth=True)
     with pytest.raises(ValueError, match="action_noise"):
         RecordSettings(action_noise=-0.1)
+
+
+def test_act_built_on_the_recording_drives_the_benchmark_runner(recorded: Path, tmp_path: Path) -> None:
+    """LeRobot's ACT, built on this recording's features and statistics and saved as a checkpoint, drives protocol
+    runs through the benchmark's batched runner: the path of the benchmark's ACT row (a small, untrained ACT; the
+    row itself is `configs/act_cpu.json`)."""
+    from lerobot.policies import make_policy, make_pre_post_processors
+
+    from lerobot_parkformer.benchmark.protocol import make_runs
+    from lerobot_parkformer.benchmark.runner import load_policy, run_policy
+
+    ds = LeRobotDataset(REPO_ID, root=recorded, video_backend="pyav")
+    cfg = ACTConfig(
+        chunk_size=4,
+        n_action_steps=2,
+        dim_model=32,
+        dim_feedforward=64,
+        n_heads=2,
+        n_encoder_layers=1,
+        n_decoder_layers=1,
+        latent_dim=8,
+        pretrained_backbone_weights=None,
+        device="cpu",
+        push_to_hub=False,
+    )
+    policy = make_policy(cfg, ds_meta=ds.meta)
+    assert set(policy.config.image_features) == set(CAMERA_KEYS)
+    pre, post = make_pre_post_processors(cfg, dataset_stats=ds.meta.stats)
+    ckpt = tmp_path / "act"
+    policy.save_pretrained(ckpt)
+    pre.save_pretrained(ckpt)
+    post.save_pretrained(ckpt)
+    lp = load_policy(ckpt, "perpendicular", episode_length=6)
+    assert lp.env_cfg.image_size == 128 and lp.policy.config.type == "act"
+    runs = make_runs("perpendicular", quick=True)[:2]
+    records = run_policy(lp, runs, batch_size=2)
+    assert [r.seed for r in records] == [r.seed for r in runs]
+    assert all(1 <= r.steps <= 6 and r.termination is not None for r in records)
