@@ -204,6 +204,11 @@ class ParkformerConfig(PreTrainedConfig):
     brake_onset_decel: float = 2.5
     """Deceleration (m/s^2 against the direction of travel, > 0) at or above which a moving ego already brakes, so
     its full-brake target is no onset (full brake gives 5, coasting 0.3: ``VehicleParams``)."""
+    brake_onset_near_pedestrian: bool = False
+    """With ``brake_onset_loss_weight``: count only the onsets with a pedestrian within ``yield_radius_m`` (the yield
+    onsets). On the lot's expert set 55 % of all onsets are the stop before a gear change and 19 % the final stop
+    (``docs/benchmark.md``, session 33), and session 32's weight 3 on every onset brought back freezes at the
+    gear-change point. Needs ``observation.pedestrians`` in the batch. False = every onset."""
     start_loss_weight: float = 1.0
     """Weight of the control loss on an episode's first ``start_loss_seconds`` (the batch's ``timestamp``): the
     moments the expert chooses its manoeuvre (on the street: turn in at once, or first swing out or back up
@@ -307,6 +312,10 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(f"steer_change_threshold must be in (0, 2], got {self.steer_change_threshold}")
         if not (math.isfinite(self.brake_onset_decel) and self.brake_onset_decel > 0):
             raise ValueError(f"brake_onset_decel must be a finite number > 0, got {self.brake_onset_decel}")
+        if self.brake_onset_near_pedestrian and self.brake_onset_loss_weight == 1.0:
+            raise ValueError(
+                "brake_onset_near_pedestrian selects onsets for brake_onset_loss_weight, which is off (1)"
+            )
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:

@@ -733,6 +733,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         mean, std = (t[index].to(batch[OBS_STATE].device) for t in self._state_stats)
         return batch[OBS_STATE][:, index].float() * std + mean
 
+    def _pedestrian_close(self, batch: dict[str, Tensor]) -> Tensor:
+        """(B,) bool: a present pedestrian is within ``yield_radius_m`` of the ego centre in the current row of
+        ``observation.pedestrians`` (B, K, H, 7), ego frame, metres."""
+        now = batch[OBS_PEDESTRIANS][:, :, -1].float()  # (B, K, 7)
+        dist = torch.linalg.vector_norm(now[..., :2], dim=-1)
+        return ((now[..., PED_FEATURES - 1] > 0.5) & (dist < self.config.yield_radius_m)).any(dim=1)
+
     def _sample_weights(self, batch: dict[str, Tensor], actions: Tensor) -> Tensor:
         """Per-sample weight (B,) of the control loss: the product of ``hold_loss_weight``,
         ``near_pedestrian_loss_weight``, ``yield_loss_weight``, ``go_loss_weight``, ``steer_change_loss_weight``,
@@ -762,9 +769,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         if (
             cfg.yield_loss_weight != 1.0 or cfg.near_pedestrian_loss_weight != 1.0
         ) and OBS_PEDESTRIANS in batch:
-            now = batch[OBS_PEDESTRIANS][:, :, -1].float()  # (B, K, 7) current row, ego frame
-            dist = torch.linalg.vector_norm(now[..., :2], dim=-1)
-            close = ((now[..., PED_FEATURES - 1] > 0.5) & (dist < cfg.yield_radius_m)).any(dim=1)  # (B,)
+            close = self._pedestrian_close(batch)
             # Every sample with a pedestrian close: the states where the pedestrian decides go or hold.
             weight = torch.where(close, weight * cfg.near_pedestrian_loss_weight, weight)
             # Of those, a full brake now: the frames where the expert yields (a proxy; the data does not say why
@@ -787,6 +792,10 @@ class ParkformerPolicy(PreTrainedPolicy):
             # Deceleration against the direction of travel (reversing: a positive acceleration slows the car).
             braking_already = -accel * torch.sign(speed) >= cfg.brake_onset_decel
             onset = brake[:, 0] & moving & ~braking_already
+            if cfg.brake_onset_near_pedestrian:
+                if OBS_PEDESTRIANS not in batch:
+                    raise ValueError(f"brake_onset_near_pedestrian needs '{OBS_PEDESTRIANS}' in the batch")
+                onset = onset & self._pedestrian_close(batch)  # yield onsets only
             weight = torch.where(onset, weight * cfg.brake_onset_loss_weight, weight)
         if cfg.start_loss_weight != 1.0:
             if "timestamp" not in batch:

@@ -392,6 +392,38 @@ def test_brake_onset_loss_weight_reweights_the_first_full_brake_of_a_moving_car(
     _, info = policy.forward(batch)
     expected = (4.0 * per_sample[0] + per_sample[1] + per_sample[2] + per_sample[3] + per_sample[4]) / 8.0
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    # Yield onsets only: a walker 3 m ahead of sample 0 and one 8 m away from sample 4 (outside yield_radius_m).
+    peds = torch.zeros_like(batch[OBS_PEDESTRIANS])
+    peds[0, 0, :, 0], peds[0, 0, :, -1] = 3.0, 1.0
+    peds[4, 0, :, 0], peds[4, 0, :, -1] = 8.0, 1.0
+    batch[OBS_PEDESTRIANS] = peds
+    policy.config.brake_onset_loss_weight = 1.0
+    per_sample = _per_sample_ctrl_loss(policy, batch)
+    policy.config.brake_onset_loss_weight = 4.0
+    policy.config.brake_onset_near_pedestrian = True
+    _, info = policy.forward(batch)
+    expected = (4.0 * per_sample[0] + per_sample[1] + per_sample[2] + per_sample[3] + per_sample[4]) / 8.0
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    peds[0, 0, :, -1] = 0.0  # the walker gone (masked out): no yield onset left, plain cross-entropy
+    policy.config.brake_onset_loss_weight, policy.config.brake_onset_near_pedestrian = 1.0, False
+    per_sample = _per_sample_ctrl_loss(
+        policy, batch
+    )  # the pedestrians are an input: the losses change with them
+    policy.config.brake_onset_loss_weight, policy.config.brake_onset_near_pedestrian = 4.0, True
+    _, info = policy.forward(batch)
+    torch.testing.assert_close(info["ctrl_loss"], per_sample.mean().item(), rtol=1e-5, atol=1e-5)
+    # The w/o-pedestrian ablation trains without the pedestrian input: then the walkers cannot be told.
+    stats = {
+        OBS_STATE: {"mean": torch.tensor([0.5, 0.0, 0.0, 0.5]), "std": torch.tensor([2.0, 1.5, 1.0, 0.5])}
+    }
+    no_ped = ParkformerPolicy(
+        tiny_config(use_pedestrians=False, brake_onset_loss_weight=4.0, brake_onset_near_pedestrian=True),
+        dataset_stats=stats,
+    )
+    with pytest.raises(ValueError, match="brake_onset_near_pedestrian needs 'observation.pedestrians'"):
+        no_ped.forward({k: v for k, v in batch.items() if k != OBS_PEDESTRIANS})
+    with pytest.raises(ValueError, match="brake_onset_near_pedestrian selects onsets"):
+        tiny_config(brake_onset_near_pedestrian=True)
     blind = ParkformerPolicy(tiny_config(brake_onset_loss_weight=4.0))
     with pytest.raises(ValueError, match="brake_onset_loss_weight needs the dataset's observation.state"):
         blind.forward(batch)
