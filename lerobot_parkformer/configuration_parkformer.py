@@ -207,8 +207,8 @@ class ParkformerConfig(PreTrainedConfig):
     brake_onset_near_pedestrian: bool = False
     """With ``brake_onset_loss_weight``: count only the onsets with a pedestrian within ``yield_radius_m`` (the yield
     onsets). On the lot's expert set 55 % of all onsets are the stop before a gear change and 19 % the final stop
-    (``docs/benchmark.md``, session 33), and session 32's weight 3 on every onset brought back freezes at the
-    gear-change point. Needs ``observation.pedestrians`` in the batch. False = every onset."""
+    (``docs/benchmark.md``, session 33), and session 32's weight 3 on every onset brought back freezes, which sit
+    where the car would stop to shift. Needs ``observation.pedestrians`` in the batch. False = every onset."""
     start_loss_weight: float = 1.0
     """Weight of the control loss on an episode's first ``start_loss_seconds`` (the batch's ``timestamp``): the
     moments the expert chooses its manoeuvre (on the street: turn in at once, or first swing out or back up
