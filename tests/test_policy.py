@@ -313,11 +313,11 @@ def test_yield_loss_weight_reweights_braking_near_pedestrians():
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
 
 
-def _policy_with_state_stats(mean: list[float], std: list[float]) -> ParkformerPolicy:
+def _policy_with_state_stats(mean: list[float], std: list[float], **config) -> ParkformerPolicy:
     """A tiny policy in eval mode, built with ``observation.state`` statistics as lerobot-train passes them."""
     torch.manual_seed(0)
     stats = {OBS_STATE: {"mean": torch.tensor(mean), "std": torch.tensor(std)}}
-    return ParkformerPolicy(tiny_config(), dataset_stats=stats).eval()
+    return ParkformerPolicy(tiny_config(**config), dataset_stats=stats).eval()
 
 
 def test_go_loss_weight_reweights_pulling_away_from_a_standstill():
@@ -406,19 +406,18 @@ def test_brake_onset_loss_weight_reweights_the_first_full_brake_of_a_moving_car(
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
     peds[0, 0, :, -1] = 0.0  # the walker gone (masked out): no yield onset left, plain cross-entropy
     policy.config.brake_onset_loss_weight, policy.config.brake_onset_near_pedestrian = 1.0, False
-    per_sample = _per_sample_ctrl_loss(
-        policy, batch
-    )  # the pedestrians are an input: the losses change with them
+    # The pedestrians are an input: the losses change with them.
+    per_sample = _per_sample_ctrl_loss(policy, batch)
     policy.config.brake_onset_loss_weight, policy.config.brake_onset_near_pedestrian = 4.0, True
     _, info = policy.forward(batch)
     torch.testing.assert_close(info["ctrl_loss"], per_sample.mean().item(), rtol=1e-5, atol=1e-5)
     # The w/o-pedestrian ablation trains without the pedestrian input: then the walkers cannot be told.
-    stats = {
-        OBS_STATE: {"mean": torch.tensor([0.5, 0.0, 0.0, 0.5]), "std": torch.tensor([2.0, 1.5, 1.0, 0.5])}
-    }
-    no_ped = ParkformerPolicy(
-        tiny_config(use_pedestrians=False, brake_onset_loss_weight=4.0, brake_onset_near_pedestrian=True),
-        dataset_stats=stats,
+    no_ped = _policy_with_state_stats(
+        [0.5, 0.0, 0.0, 0.5],
+        [2.0, 1.5, 1.0, 0.5],
+        use_pedestrians=False,
+        brake_onset_loss_weight=4.0,
+        brake_onset_near_pedestrian=True,
     )
     with pytest.raises(ValueError, match="brake_onset_near_pedestrian needs 'observation.pedestrians'"):
         no_ped.forward({k: v for k, v in batch.items() if k != OBS_PEDESTRIANS})

@@ -6,6 +6,13 @@ import numpy as np
 from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
+from lerobot_parkformer.configuration_parkformer import ParkformerConfig
+
+# The onset rule's thresholds are the policy config's defaults (ParkformerConfig._sample_weights reads the same).
+CFG = ParkformerConfig.__dataclass_fields__
+STANDSTILL, DECEL, RADIUS = (
+    CFG[k].default for k in ("standstill_speed", "brake_onset_decel", "yield_radius_m")
+)
 
 repo = sys.argv[1]
 ds = LeRobotDataset(repo, video_backend="pyav")
@@ -16,12 +23,12 @@ peds = np.stack(hf["observation.pedestrians"]).astype(np.float64)  # (N, K, H, 7
 ep = np.asarray(hf["episode_index"]).astype(int)
 full_brake = action[:, 0] <= min(DEFAULT_ACTION_BINS.throttle_brake) + 1e-6
 speed, accel = state[:, 0], state[:, 1]
-moving = np.abs(speed) >= 0.05
-braking_already = -accel * np.sign(speed) >= 2.5
+moving = np.abs(speed) >= STANDSTILL
+braking_already = -accel * np.sign(speed) >= DECEL
 onset = full_brake & moving & ~braking_already
 now = peds[:, :, -1]
 dist = np.linalg.norm(now[..., :2], axis=-1)
-near = ((now[..., -1] > 0.5) & (dist < 6.0)).any(axis=1)
+near = ((now[..., -1] > 0.5) & (dist < RADIUS)).any(axis=1)
 n = len(ep)
 last = np.r_[ep[1:] != ep[:-1], True]
 kinds = {
