@@ -34,12 +34,25 @@ class LabelledRun:
     """(T,) bool, the expert's pedestrian guard held on this step."""
     pose: np.ndarray
     """(T, 3) the ego centre's world pose (x m, y m, yaw rad) the step acted on."""
+    walker_distance: np.ndarray
+    """(T,) distance (m) from the ego centre to the nearest present pedestrian in the observation the step acted on
+    (inf when none is present)."""
     go_prob: np.ndarray | None = None
     """(T,) the policy's probability of a throttle as its next pedal, on standing steps (NaN elsewhere); only with
     ``go_prob=True``."""
     go_prob_variants: np.ndarray | None = None
     """(T, V) the same probability with the observation changed by each of ``variants`` (NaN where not standing);
     only with ``variants``."""
+
+
+def nearest_walker_distance(pedestrians: np.ndarray) -> float:
+    """pedestrians (K, H, 7) the env's observation (ego frame, oldest row first, last column the presence mask)
+    -> distance (m) from the ego centre to the nearest pedestrian present in the newest row; inf when none is."""
+    now = np.asarray(pedestrians, dtype=np.float64)[:, -1]
+    present = now[:, -1] > 0.5
+    if not present.any():
+        return float("inf")
+    return float(np.hypot(now[present, 0], now[present, 1]).min())
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, scenario: str = "perpendicular") -> None:
@@ -89,13 +102,14 @@ def labelled_runs(
         driver.seed_episode(run.seed)
         obs, info = env.reset(seed=run.seed, options=run.reset_options())
         driver.reset(env)
-        speed, label, action, guard, pose, probs, vprobs = [], [], [], [], [], [], []
+        speed, label, action, guard, pose, walker, probs, vprobs = [], [], [], [], [], [], [], []
         done = False
         while not done:
             holds = driver.expert.holds
             speed.append(float(obs["agent_pos"][0]))
             ego = env.unwrapped.ego
             pose.append((ego.x, ego.y, ego.yaw))
+            walker.append(nearest_walker_distance(obs["pedestrians"]))
             standing = abs(speed[-1]) < standing_speed
             if go_prob:
                 probs.append(driver.policy_go_probability(obs) if standing else float("nan"))
@@ -120,6 +134,7 @@ def labelled_runs(
             action=np.array(action),
             guard=np.array(guard, dtype=bool),
             pose=np.array(pose, dtype=np.float64),
+            walker_distance=np.array(walker, dtype=np.float64),
             go_prob=np.array(probs) if go_prob else None,
             go_prob_variants=np.array(vprobs, dtype=np.float64).reshape(len(action), -1)
             if variants

@@ -83,6 +83,44 @@ def stall_summary(
     return out
 
 
+def final_stop_context(
+    speed: np.ndarray, label: np.ndarray, guard: np.ndarray, walker_distance: np.ndarray, lookback: int = 20
+) -> dict[str, float] | None:
+    """How a run's final standstill began: None when the run does not end standing.
+
+    speed (T,) m/s, label (T, 3) the expert's controls, guard (T,) bool the expert's pedestrian guard held,
+    walker_distance (T,) m to the nearest present pedestrian (inf: none). The final standstill is the trailing
+    stretch of standing steps; its first step is the stop. Returns its length (steps), the walker distance at the
+    stop, and over the ``lookback`` steps before the stop the share where the expert's label brakes (pedal < 0) and
+    where its pedestrian guard held: a stop the expert would also have made shows the expert braking before it.
+    """
+    speed = np.asarray(speed, dtype=np.float64)
+    label = np.asarray(label, dtype=np.float64)
+    guard = np.asarray(guard, dtype=bool)
+    walker_distance = np.asarray(walker_distance, dtype=np.float64)
+    n = len(speed)
+    if label.shape != (n, 3) or guard.shape != (n,) or walker_distance.shape != (n,):
+        raise ValueError(
+            f"speed, guard, walker_distance (T,) and label (T, 3) expected, got {speed.shape}, {guard.shape}, "
+            f"{walker_distance.shape}, {label.shape}"
+        )
+    if lookback < 1:
+        raise ValueError(f"lookback must be >= 1 step, got {lookback}")
+    standing = np.abs(speed) < STANDING_SPEED
+    if n == 0 or not standing[-1]:
+        return None
+    moving = np.flatnonzero(~standing)
+    stop = int(moving[-1]) + 1 if len(moving) else 0
+    before = slice(max(stop - lookback, 0), stop)
+    return {
+        "stop_step": stop,
+        "standing_steps": n - stop,
+        "walker_distance_at_stop": float(walker_distance[stop]),
+        "expert_brake_share_before": float((label[before, 0] < 0).mean()) if stop > 0 else float("nan"),
+        "expert_guard_share_before": float(guard[before].mean()) if stop > 0 else float("nan"),
+    }
+
+
 def counterfactual_variants() -> dict[str, Any]:
     """Changed copies of an env observation for the ``--counterfactuals`` reading (name -> obs -> obs)."""
     from gym_parking.rig import BEV_CLASSES
@@ -152,7 +190,10 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
         if lr.termination == "timeout":
             w = args.window
             summary = stall_summary(lr.speed[-w:], lr.label[-w:], lr.action[-w:], lr.go_prob[-w:])
-            stalls.append({"seed": lr.run.seed, "target_slot": lr.run.target_slot, **summary})
+            stop = final_stop_context(lr.speed, lr.label, lr.guard, lr.walker_distance)
+            stalls.append(
+                {"seed": lr.run.seed, "target_slot": lr.run.target_slot, **summary, "final_stop": stop}
+            )
             if variants:
                 vs = variant_summary(
                     lr.speed[-w:], lr.label[-w:], lr.action[-w:], lr.go_prob_variants[-w:], names
@@ -188,6 +229,26 @@ def stall_probe(args: argparse.Namespace) -> dict[str, Any]:
         f"throttle is {total['go_prob_sum_expert_go_policy_hold'] / max(total['expert_go_policy_hold'], 1):.3f} "
         f"({total['go_prob_ge_level_expert_go_policy_hold']} steps at >= {GO_PROB_LEVEL})."
     )
+    stops = [
+        s["final_stop"] for s in stalls if s["final_stop"] is not None and s["final_stop"]["stop_step"] > 0
+    ]
+    if stops:
+        dist = np.array([s["walker_distance_at_stop"] for s in stops])
+        brake = np.array([s["expert_brake_share_before"] for s in stops])
+        guard = np.array([s["expert_guard_share_before"] for s in stops])
+        out["final_stops"] = {
+            "timeouts_ending_in_a_stop": len(stops),
+            "walker_within_6m_at_stop": int((dist < 6.0).sum()),
+            "walker_distance_at_stop_median_m": float(np.median(dist)),
+            "expert_braking_before_stop_majority": int((brake >= 0.5).sum()),
+            "expert_guard_before_stop_any": int((guard > 0).sum()),
+        }
+        print(
+            f"final stops of {len(stops)} timeouts (after moving): a walker within 6 m at the stop in "
+            f"{int((dist < 6.0).sum())} (median nearest walker {np.median(dist):.1f} m); the expert's label brakes "
+            f"on most of the 2 s before the stop in {int((brake >= 0.5).sum())}, its pedestrian guard held in that "
+            f"time in {int((guard > 0).sum())}."
+        )
     if variants:
         n = max(variant_totals.get("steps", 0), 1)
         base = total["go_prob_sum_expert_go_policy_hold"] / max(total["expert_go_policy_hold"], 1)

@@ -1,6 +1,7 @@
 """The tail counts of bench/stall_probe.py on a hand-made run tail."""
 
 import importlib.util
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -91,3 +92,45 @@ def test_counterfactual_variants_change_only_their_input() -> None:
     assert flipped["agent_pos"][3] == 0.0 and flipped["agent_pos"][2] == np.float32(0.1)
     # The original observation is untouched.
     assert obs["pedestrians"].any() and obs["bev"].all() and obs["agent_pos"][3] == 1.0
+
+
+def test_final_stop_context_reads_how_the_last_standstill_began() -> None:
+    # Moving for 4 steps (the expert brakes on the last 2, its guard holds on the last one), then standing 3 steps.
+    speed = np.array([1.0, 1.0, 0.6, 0.2, 0.0, 0.0, 0.01])
+    label = np.array(
+        [[0.3, 0, 0], [0.3, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0], [0.3, 0, 0], [0.3, 0, 0], [0.3, 0, 0]]
+    )
+    guard = np.array([False, False, False, True, False, False, False])
+    walker = np.array([9.0, 8.0, 7.0, 6.5, 5.5, 5.0, 4.0])
+    c = stall_probe.final_stop_context(speed, label, guard, walker, lookback=4)
+    assert c == {
+        "stop_step": 4,
+        "standing_steps": 3,
+        "walker_distance_at_stop": 5.5,
+        "expert_brake_share_before": 0.5,
+        "expert_guard_share_before": 0.25,
+    }
+    # A run that ends moving has no final stop; one that never moved has no steps before it.
+    assert stall_probe.final_stop_context(speed[:4], label[:4], guard[:4], walker[:4]) is None
+    still = stall_probe.final_stop_context(np.zeros(3), label[:3], guard[:3], walker[:3])
+    assert still["stop_step"] == 0 and np.isnan(still["expert_brake_share_before"])
+    with pytest.raises(ValueError, match="expected"):
+        stall_probe.final_stop_context(speed, label[:3], guard, walker)
+
+
+def test_nearest_walker_distance_ignores_absent_slots(monkeypatch: pytest.MonkeyPatch) -> None:
+    spec = importlib.util.spec_from_file_location(
+        "labelled_rollouts", Path(__file__).resolve().parents[1] / "bench" / "labelled_rollouts.py"
+    )
+    labelled_rollouts = importlib.util.module_from_spec(spec)
+    # Its dataclass looks its module up in sys.modules while the module runs.
+    monkeypatch.setitem(sys.modules, "labelled_rollouts", labelled_rollouts)
+    spec.loader.exec_module(labelled_rollouts)
+    nearest_walker_distance = labelled_rollouts.nearest_walker_distance
+
+    peds = np.zeros((3, 2, 7))
+    peds[0, -1, :2], peds[0, -1, 6] = (3.0, 4.0), 1.0  # present, 5 m
+    peds[1, -1, :2], peds[1, -1, 6] = (1.0, 0.0), 0.0  # absent, would be 1 m
+    peds[2, 0, :2], peds[2, 0, 6] = (0.5, 0.0), 1.0  # present only in an older row
+    assert nearest_walker_distance(peds) == 5.0
+    assert nearest_walker_distance(np.zeros((2, 2, 7))) == float("inf")
