@@ -1,5 +1,5 @@
-"""Where the lot's timeouts end, control (s26c, c30b-d) against bo (session 32) and yo (session 34, the seeds whose
-tables are kept), from the kept per-run tables."""
+"""Where the lot's timeouts end, control (s26c, c30b-d) against bo (session 32), yo and bh (session 34, the
+seeds whose tables are kept), from the kept per-run tables."""
 
 import collections
 import gzip
@@ -20,12 +20,15 @@ ctrl = [f"{R}/full_aggregate_2026-12-20/table_s26c_perpendicular.json.gz"] + [
     f"{R}/control_seeds_2026-12-21/table_c30{x}_perpendicular.json.gz" for x in "bcd"
 ]
 bo = [f"{R}/brake_onset_arm_2026-12-21/table_bo{x}_perpendicular.json.gz" for x in "abcd"]
-yo = [
-    f
-    for x in "abcd"
-    if Path(f := f"{R}/yield_onset_arm_2026-12-21/table_yo{x}_perpendicular.json.gz").exists()
-]
-for name, files in (("control", ctrl), ("bo", bo), ("yo", yo)):
+kept = {
+    arm: [
+        f
+        for x in "abcd"
+        if Path(f := f"{R}/yield_onset_arm_2026-12-21/table_{arm}{x}_perpendicular.json.gz").exists()
+    ]
+    for arm in ("yo", "bh")
+}
+for name, files in (("control", ctrl), ("bo", bo), *kept.items()):
     if not files:
         continue
     rs = [r for f in files for r in runs(f)]

@@ -1,20 +1,21 @@
 #!/usr/bin/env bash
-# Session 34: copy arm yo's tables and training logs here, then compare them with the control's four seeds.
-# Usage: collect.sh a b [c d]
+# Session 34: copy an arm's tables and training logs here, then compare them with the control's four seeds.
+# Usage: collect.sh a b [c d]   (arm yo; ARM=bh collect.sh a b for arm bh)
 set -euo pipefail
 cd /work/main
 D=docs/results/yield_onset_arm_2026-12-21
+ARM=${ARM:-yo}
 for x in "$@"; do
-  cp /tmp/train_yo$x.log $D/train_yo$x.log
+  cp /tmp/train_$ARM$x.log $D/train_$ARM$x.log
   for sc in perpendicular parallel; do
-    gzip -c /tmp/bench_yo${x}_$sc/table.json > $D/table_yo${x}_$sc.json.gz
-    cp /tmp/bench_yo${x}_$sc/table.md $D/table_yo${x}_$sc.md
+    gzip -c /tmp/bench_$ARM${x}_$sc/table.json > $D/table_$ARM${x}_$sc.json.gz
+    cp /tmp/bench_$ARM${x}_$sc/table.md $D/table_$ARM${x}_$sc.md
   done
 done
 for sc in perpendicular parallel; do
   A=docs/results/full_aggregate_2026-12-20/table_s26c_$sc.json.gz
   for s in c30b c30c c30d; do A=$A+docs/results/control_seeds_2026-12-21/table_${s}_$sc.json.gz; done
   B=""
-  for x in "$@"; do B=${B:+$B+}$D/table_yo${x}_$sc.json.gz; done
-  .venv/bin/python -m lerobot_parkformer.benchmark.compare $A $B --json $D/compare_control4_vs_yo$(printf %s "$@")_$sc.json
+  for x in "$@"; do B=${B:+$B+}$D/table_$ARM${x}_$sc.json.gz; done
+  .venv/bin/python -m lerobot_parkformer.benchmark.compare $A $B --json $D/compare_control4_vs_$ARM$(printf %s "$@")_$sc.json
 done
