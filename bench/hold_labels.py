@@ -28,7 +28,8 @@ from typing import Any
 
 import numpy as np
 
-from gym_parking.features import ACTION, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURE_NAMES, STATE_NAMES
+from gym_parking.features import ACTION, OBS_PEDESTRIANS, OBS_STATE, STATE_NAMES
+from gym_parking.pedestrians import nearest_pedestrian_distance
 from gym_parking.vehicle import VehicleParams, gear_change_pending
 
 STANDING_SPEED = VehicleParams().standstill_speed
@@ -64,11 +65,7 @@ def hold_label_stats(
     for a, b in zip(firsts[is_final], lasts[is_final], strict=True):
         final[a : b + 1] = True
     other = sh & ~gear_change & ~final
-    ix, iy, im = (PED_FEATURE_NAMES.index(k) for k in ("x", "y", "mask"))
-    present = pedestrians_now[:, :, im] > 0.5
-    dist = np.where(present, np.hypot(pedestrians_now[:, :, ix], pedestrians_now[:, :, iy]), np.inf).min(
-        axis=1
-    )
+    dist = nearest_pedestrian_distance(pedestrians_now[:, :, None, :])  # as a one-row history
 
     def near(sel: np.ndarray) -> dict[str, float]:
         d = dist[sel]

@@ -45,16 +45,6 @@ class LabelledRun:
     only with ``variants``."""
 
 
-def nearest_walker_distance(pedestrians: np.ndarray) -> float:
-    """pedestrians (K, H, 7) the env's observation (ego frame, oldest row first, last column the presence mask)
-    -> distance (m) from the ego centre to the nearest pedestrian present in the newest row; inf when none is."""
-    now = np.asarray(pedestrians, dtype=np.float64)[:, -1]
-    present = now[:, -1] > 0.5
-    if not present.any():
-        return float("inf")
-    return float(np.hypot(now[present, 0], now[present, 1]).min())
-
-
 def add_run_arguments(parser: argparse.ArgumentParser, scenario: str = "perpendicular") -> None:
     """The protocol-run selection every closed-loop probe takes, as ``labelled_runs`` reads it: ``--scenario``,
     ``--quick``, ``--every`` and ``--offset``."""
@@ -86,6 +76,7 @@ def labelled_runs(
     import gymnasium as gym
 
     import gym_parking  # noqa: F401
+    from gym_parking.pedestrians import nearest_pedestrian_distance
     from gym_parking.vehicle import VehicleParams
     from lerobot_parkformer.benchmark.protocol import make_runs
     from lerobot_parkformer.benchmark.runner import env_config_for
@@ -109,7 +100,7 @@ def labelled_runs(
             speed.append(float(obs["agent_pos"][0]))
             ego = env.unwrapped.ego
             pose.append((ego.x, ego.y, ego.yaw))
-            walker.append(nearest_walker_distance(obs["pedestrians"]))
+            walker.append(float(nearest_pedestrian_distance(obs["pedestrians"])))
             standing = abs(speed[-1]) < standing_speed
             if go_prob:
                 probs.append(driver.policy_go_probability(obs) if standing else float("nan"))

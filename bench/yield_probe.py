@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
+from gym_parking.pedestrians import nearest_pedestrian_distance
 
 BRAKE = min(DEFAULT_ACTION_BINS.axis_values()[0]) + 1e-6
 """A pedal at or below this is a full brake: the lowest throttle/brake bin (as the policy's loss weights test it)."""
@@ -42,9 +43,7 @@ def frame_groups(
 
     actions (N, 3), state (N, 4), pedestrians (N, K, H, 7), episode (N,) -> name -> (N,) bool.
     """
-    now = pedestrians[:, :, -1]
-    dist = np.where(now[..., 6] > 0, np.hypot(now[..., 0], now[..., 1]), np.inf).min(axis=1)
-    near = dist < radius
+    near = nearest_pedestrian_distance(pedestrians) < radius
     brake = actions[:, 0] <= BRAKE
     moving = np.abs(state[:, 0]) > 0.3
     same_episode = np.r_[False, episode[1:] == episode[:-1]]

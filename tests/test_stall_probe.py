@@ -1,7 +1,6 @@
 """The tail counts of bench/stall_probe.py on a hand-made run tail."""
 
 import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -116,21 +115,3 @@ def test_final_stop_context_reads_how_the_last_standstill_began() -> None:
     assert still["stop_step"] == 0 and np.isnan(still["expert_brake_share_before"])
     with pytest.raises(ValueError, match="expected"):
         stall_probe.final_stop_context(speed, label[:3], guard, walker)
-
-
-def test_nearest_walker_distance_ignores_absent_slots(monkeypatch: pytest.MonkeyPatch) -> None:
-    spec = importlib.util.spec_from_file_location(
-        "labelled_rollouts", Path(__file__).resolve().parents[1] / "bench" / "labelled_rollouts.py"
-    )
-    labelled_rollouts = importlib.util.module_from_spec(spec)
-    # Its dataclass looks its module up in sys.modules while the module runs.
-    monkeypatch.setitem(sys.modules, "labelled_rollouts", labelled_rollouts)
-    spec.loader.exec_module(labelled_rollouts)
-    nearest_walker_distance = labelled_rollouts.nearest_walker_distance
-
-    peds = np.zeros((3, 2, 7))
-    peds[0, -1, :2], peds[0, -1, 6] = (3.0, 4.0), 1.0  # present, 5 m
-    peds[1, -1, :2], peds[1, -1, 6] = (1.0, 0.0), 0.0  # absent, would be 1 m
-    peds[2, 0, :2], peds[2, 0, 6] = (0.5, 0.0), 1.0  # present only in an older row
-    assert nearest_walker_distance(peds) == 5.0
-    assert nearest_walker_distance(np.zeros((2, 2, 7))) == float("inf")

@@ -452,3 +452,16 @@ def test_pedestrian_traffic_option() -> None:
         ParkingEnv(use_cameras=False, render_mode=None, pedestrian_traffic={"min_count": 5})
     with pytest.raises(ValueError, match="pedestrian_crossing_share"):
         ParkingEnv(use_cameras=False, render_mode=None, pedestrian_traffic={"crossing_share": -0.1})
+
+
+def test_nearest_pedestrian_distance_ignores_absent_slots() -> None:
+    from gym_parking.pedestrians import nearest_pedestrian_distance
+
+    peds = np.zeros((3, 2, 7))
+    peds[0, -1, :2], peds[0, -1, 6] = (3.0, 4.0), 1.0  # present, 5 m
+    peds[1, -1, :2], peds[1, -1, 6] = (1.0, 0.0), 0.0  # absent, would be 1 m
+    peds[2, 0, :2], peds[2, 0, 6] = (0.5, 0.0), 1.0  # present only in an older row
+    assert float(nearest_pedestrian_distance(peds)) == 5.0
+    assert float(nearest_pedestrian_distance(np.zeros((2, 2, 7)))) == float("inf")
+    batch = np.stack([peds, np.zeros((3, 2, 7))])  # (N, K, H, 7)
+    np.testing.assert_array_equal(nearest_pedestrian_distance(batch), [5.0, np.inf])

@@ -206,6 +206,17 @@ def step_pedestrian(
         ped.active = False
 
 
+def nearest_pedestrian_distance(pedestrians: np.ndarray) -> np.ndarray:
+    """Distance (m) from the ego centre to the nearest present pedestrian in the newest history row.
+
+    pedestrians (..., K, H, 7): the ``pedestrians`` observation (ego frame, oldest row first; columns x, y, vx, vy,
+    ax, ay, mask) -> (...) float64, inf where no pedestrian is present.
+    """
+    now = np.asarray(pedestrians, dtype=np.float64)[..., -1, :]  # (..., K, 7)
+    dist = np.where(now[..., 6] > 0.5, np.hypot(now[..., 0], now[..., 1]), np.inf)
+    return dist.min(axis=-1) if dist.shape[-1] else np.full(dist.shape[:-1], np.inf)
+
+
 class PedestrianTracker:
     """Fixed-size history of pedestrian positions at the policy rate, for the ``pedestrians`` observation."""
 
