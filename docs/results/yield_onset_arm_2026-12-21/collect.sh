@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Session 34: copy an arm's tables and training logs here, then compare them with the control's four seeds.
-# Usage: collect.sh a b [c d]   (arm yo; ARM=bh collect.sh a b for arm bh)
+# Usage: collect.sh a b [c d]   (arm yo; ARM=bh collect.sh a b for arm bh; D=<folder> ARM=yd for another folder)
 set -euo pipefail
 cd /work/main
-D=docs/results/yield_onset_arm_2026-12-21
+D=${D:-docs/results/yield_onset_arm_2026-12-21}
 ARM=${ARM:-yo}
 for x in "$@"; do
   cp /tmp/train_$ARM$x.log $D/train_$ARM$x.log
