@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # One arm of the pedestrian round: the control's fine-tune (session 30) with extra options, on a given training set,
 # for the given seeds two at a time, then both scenarios' full protocol for each (lot first).
-# Usage: run_arm.sh ARM DATASET "EXTRA OPTIONS" "a 1010" "b 1011" ...
+# Usage: [HOLD=w] bench/run_arm.sh ARM DATASET "EXTRA OPTIONS" "a 1010" "b 1011" ...   (HOLD: hold_loss_weight, 1.0)
 # Arm yd (prereg addendum 19):
-#   run_arm.sh yd lerobot_parkformer/parking_s35_yo_round_data_bev \
+#   bench/run_arm.sh yd lerobot_parkformer/parking_s35_yo_round_data_bev \
 #     "--policy.brake_onset_loss_weight=3.0 --policy.brake_onset_near_pedestrian=true" "a 1010" "b 1011"
-# Session 34's yo and bh are the same with parking_s26_default_data_bev (their run_yo.sh / run_bh.sh).
-cd /work/main
+# Sessions 32-34's bo, yo and bh are the same on parking_s26_default_data_bev (their run_bo2.sh, run_yo.sh, run_bh.sh).
+# Outputs: /tmp/pf_<ARM><n> (checkpoint), /tmp/train_<ARM><n>.log, /tmp/bench_<ARM><n>_<scenario>/ (table, videos).
+cd "$(dirname "$0")/.."
 export HF_HUB_OFFLINE=1 HF_LEROBOT_HOME=/tmp/lerobot_home OMP_NUM_THREADS=1
 source .venv/bin/activate
 export ARM=$1 DATASET=$2 EXTRA=$3
@@ -17,7 +18,7 @@ train() {
   # shellcheck disable=SC2086  # EXTRA is a list of options
   lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json \
     --policy.path=lerobot_parkformer/pretrained/parkformer_bev_opening_cpu --policy.optimizer_lr=1e-4 \
-    --policy.hold_loss_weight=1.0 --policy.steer_change_loss_weight=3.0 $EXTRA \
+    --policy.hold_loss_weight=${HOLD:-1.0} --policy.steer_change_loss_weight=3.0 $EXTRA \
     --dataset.repo_id=$DATASET --steps=1000 --save_freq=1000 --output_dir=/tmp/pf_$ARM$n --seed=$seed \
     > /tmp/train_$ARM$n.log 2>&1
   echo "train $ARM$n rc=$? $(( $(date +%s) - t )) s $(date)"
