@@ -1,5 +1,5 @@
-"""Where the lot's timeouts end, control (s26c, c30b-d) against bo (session 32), yo and bh (session 34, the
-seeds whose tables are kept), from the kept per-run tables."""
+"""Where the lot's timeouts end, control (s26c, c30b-d) against bo (session 32), yo and bh (session 34) and yd
+(session 35; the seeds whose tables are kept), from the kept per-run tables."""
 
 import collections
 import gzip
@@ -21,12 +21,12 @@ ctrl = [f"{R}/full_aggregate_2026-12-20/table_s26c_perpendicular.json.gz"] + [
 ]
 bo = [f"{R}/brake_onset_arm_2026-12-21/table_bo{x}_perpendicular.json.gz" for x in "abcd"]
 kept = {
-    arm: [
-        f
-        for x in "abcd"
-        if Path(f := f"{R}/yield_onset_arm_2026-12-21/table_{arm}{x}_perpendicular.json.gz").exists()
-    ]
-    for arm in ("yo", "bh")
+    arm: [f for x in "abcd" if Path(f := f"{R}/{folder}/table_{arm}{x}_perpendicular.json.gz").exists()]
+    for arm, folder in (
+        ("yo", "yield_onset_arm_2026-12-21"),
+        ("bh", "yield_onset_arm_2026-12-21"),
+        ("yd", "dagger_yo_round_2026-12-21"),
+    )
 }
 for name, files in (("control", ctrl), ("bo", bo), *kept.items()):
     if not files:
