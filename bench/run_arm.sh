@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One arm of the pedestrian round: the control's fine-tune (session 30) with extra options, on a given training set,
 # for the given seeds two at a time, then both scenarios' full protocol for each (lot first).
-# Usage: [HOLD=w] bench/run_arm.sh ARM DATASET "EXTRA OPTIONS" "a 1010" "b 1011" ...   (HOLD: hold_loss_weight, 1.0)
+# Usage: [HOLD=w] [TRAIN=0] bench/run_arm.sh ARM DATASET "EXTRA OPTIONS" "a 1010" "b 1011" ...   (HOLD: hold_loss_weight, 1.0)
 # Arm yd (prereg addendum 19):
 #   bench/run_arm.sh yd lerobot_parkformer/parking_s35_yo_round_data_bev \
 #     "--policy.brake_onset_loss_weight=3.0 --policy.brake_onset_near_pedestrian=true" "a 1010" "b 1011"
@@ -31,7 +31,8 @@ job() {
   echo "$name $sc rc=$? $(( $(date +%s) - t )) s $(date)"
 }
 export -f train job
-printf '%s\n' "$@" | xargs -P 2 -L 1 bash -c 'train $0 $1'
+# TRAIN=0: benchmark the arm's existing checkpoints only (an inference-time arm on copies of trained ones).
+if [ "${TRAIN:-1}" != 0 ]; then printf '%s\n' "$@" | xargs -P 2 -L 1 bash -c 'train $0 $1'; fi
 for sc in perpendicular parallel; do
   for pair in "$@"; do echo "$ARM${pair%% *} $sc"; done
 done | xargs -P 2 -L 1 bash -c 'job $0 $1'

@@ -5,6 +5,8 @@ inputs, with the pedestrians removed (history zeroed, the BEV's pedestrian bit c
 acceleration set to its dataset mean (a normalized 0). Frame groups: yield onsets (the first full-brake frame of a
 hold, moving, a pedestrian within ``--radius``), sustained yields, moving frames near a pedestrian that do not brake,
 and brakes with no pedestrian near. A policy that uses the pedestrians brakes less on the yield groups without them.
+Two more groups (session 35) are the standing frames after the car has moved: the label pulls away, or it holds; on
+the first, the policy's brake share is how often it stalls where the expert's label leaves.
 
 ``closed-loop``: protocol runs with the policy driving alone while the expert labels every step (the DAgger driver,
 expert share 0). For every run that ends on a pedestrian, how many of its last ``--window`` steps the expert's
@@ -56,6 +58,27 @@ def frame_groups(
     }
 
 
+def standing_groups(actions: np.ndarray, state: np.ndarray, episode: np.ndarray) -> dict[str, np.ndarray]:
+    """Boolean masks over dataset frames where the car stands after it has moved in its episode (the stalls of
+    ``bench/stall_probe.py`` in the data): the label pulls away, or it holds. A start still standing is in neither.
+
+    actions (N, 3), state (N, 4), episode (N,) -> name -> (N,) bool.
+    """
+    from gym_parking.vehicle import VehicleParams
+
+    speed = np.abs(state[:, 0])
+    standing = speed < VehicleParams().standstill_speed
+    brake = actions[:, 0] <= BRAKE
+    moved = np.zeros(len(speed), dtype=bool)  # the car has moved by this frame of its episode
+    for ep in np.unique(episode):
+        idx = np.flatnonzero(episode == ep)
+        moved[idx] = np.maximum.accumulate(speed[idx] > 0.3)
+    return {
+        "standing after moving, the label pulls away": standing & moved & ~brake,
+        "standing after moving, the label holds": standing & moved & brake,
+    }
+
+
 def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
     import torch
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
@@ -67,13 +90,9 @@ def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
     torch.set_num_threads(args.threads)
     ds = LeRobotDataset(args.repo_id)
     hf = ds.hf_dataset.with_format("numpy")
-    groups = frame_groups(
-        np.stack(hf["action"]),
-        np.stack(hf[OBS_STATE]),
-        np.stack(hf[OBS_PEDESTRIANS]),
-        np.asarray(hf["episode_index"]),
-        args.radius,
-    )
+    actions, state, episode = np.stack(hf["action"]), np.stack(hf[OBS_STATE]), np.asarray(hf["episode_index"])
+    groups = frame_groups(actions, state, np.stack(hf[OBS_PEDESTRIANS]), episode, args.radius)
+    groups |= standing_groups(actions, state, episode)
     lp = load_policy(args.checkpoint, "perpendicular", device="cpu")
     model = lp.policy.model
     keep_bits = 255 ^ (1 << BEV_CLASSES.index("pedestrian"))

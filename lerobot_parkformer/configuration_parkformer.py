@@ -22,7 +22,7 @@ from gym_parking.rig import CAMERA_NAMES, BevSpec
 PERCEPTIONS = ("cameras", "bev_gt")
 GOAL_FUSIONS = ("cross_attention", "concat")
 BACKBONES = ("compact", "efficientnet_b0", "efficientnet_b2", "efficientnet_b4")
-DECODINGS = ("greedy", "sample", "pedal_mass")
+DECODINGS = ("greedy", "sample", "pedal_mass", "sample_standing")
 
 
 @PreTrainedConfig.register_subclass("parkformer")
@@ -155,7 +155,10 @@ class ParkformerConfig(PreTrainedConfig):
     """"greedy" (argmax, E2E Parking's), "sample" (softmax sampling with ``temperature``) or "pedal_mass" (greedy,
     except that each pedal token first picks throttle or brake/coast by the summed probability of its bins, then
     the arg-max bin of that group: the full brake is one bin and a throttle is spread over several, so plain
-    arg-max brakes even when most of the mass says pull away; docs/policy.md "Decoding")."""
+    arg-max brakes even when most of the mass says pull away; docs/policy.md "Decoding") or "sample_standing"
+    (greedy, except that a standing car's next pedal, the first token, is sampled with ``temperature``: where a
+    greedy policy stands for good with a pull-away probability below one half, this one leaves with that
+    probability each step, and it decodes a moving car exactly as greedy does; session 35, not the default)."""
     temperature: float = 1.0
 
     # --- Losses -------------------------------------------------------------------------------------------

@@ -17,9 +17,11 @@ Data flow (B = batch, N = token_grid^2 BEV tokens, D = d_model + d_motion)::
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 from collections import deque
+from pathlib import Path
 from typing import Any
 
 import torch
@@ -298,8 +300,12 @@ class ControlDecoder(nn.Module):
         temperature: float = 1.0,
         generator: torch.Generator | None = None,
         go_ids: Tensor | None = None,
+        sample_first: Tensor | None = None,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
+
+        ``sample_first`` (B,) bool, greedy only: rows whose first token (the next pedal) is sampled from its
+        softmax with ``temperature``; every other token of every row is the arg-max.
 
         ``go_ids`` (vocab,) bool, greedy only: at every pedal position (0, 3, 6, ...) first choose between pulling
         (the ``go_ids``) and braking/coasting (the other pedal ids) by their summed probability, then the arg-max
@@ -326,6 +332,10 @@ class ControlDecoder(nn.Module):
                 tok = torch.where(go, tok_go, tok_stop)
             else:
                 tok = logits.argmax(dim=-1)
+                if sample_first is not None and s == 0 and sample_first.any():
+                    probs = torch.softmax(logits / temperature, dim=-1)
+                    drawn = torch.multinomial(probs, 1, generator=generator)[:, 0]
+                    tok = torch.where(sample_first.to(tok.device), drawn, tok)
             out.append(tok)
         return torch.stack(out, dim=1)
 
@@ -493,8 +503,17 @@ class ParkformerModel(nn.Module):
         return self.encoder(fused), aux
 
     # --- decoding ----------------------------------------------------------------------------------------
-    def generate(self, memory: Tensor, n_steps: int, generator: torch.Generator | None = None) -> Tensor:
-        """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed."""
+    def generate(
+        self,
+        memory: Tensor,
+        n_steps: int,
+        generator: torch.Generator | None = None,
+        sample_first: Tensor | None = None,
+    ) -> Tensor:
+        """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed.
+
+        ``sample_first`` (B,) bool: rows whose first pedal is sampled (``decoding="sample_standing"``).
+        """
         tok = self.tokenizer
         ids = self.decoder.generate(
             memory,
@@ -505,6 +524,7 @@ class ParkformerModel(nn.Module):
             temperature=self.config.temperature,
             generator=generator,
             go_ids=self.go_ids if self.config.decoding == "pedal_mass" else None,
+            sample_first=sample_first,
         )
         return tok.decode(ids)
 
@@ -553,6 +573,28 @@ class ParkformerModel(nn.Module):
 # ---------------------------------------------------------------------------------------------------------------
 
 
+def saved_state_stats(checkpoint: Path) -> tuple[Tensor, Tensor]:
+    """(mean, std), (S,) each, of ``observation.state`` from a checkpoint folder's saved preprocessor (the
+    normalizer step's state file that ``lerobot-train`` writes next to ``model.safetensors``)."""
+    from safetensors.torch import load_file
+
+    spec = checkpoint / "policy_preprocessor.json"
+    if not spec.is_file():
+        raise ValueError(
+            f"{checkpoint} has no policy_preprocessor.json: the raw observation.state statistics that "
+            'decoding="sample_standing" needs come from a local checkpoint folder written by lerobot-train'
+        )
+    steps = json.loads(spec.read_text()).get("steps", [])
+    files = [st["state_file"] for st in steps if st.get("registry_name") == "normalizer_processor"]
+    if not files:
+        raise ValueError(f"{spec} has no normalizer_processor step with a state file")
+    stats = load_file(str(checkpoint / files[0]))
+    keys = (f"{OBS_STATE}.mean", f"{OBS_STATE}.std")
+    if not all(k in stats for k in keys):
+        raise ValueError(f"{checkpoint / files[0]} lacks {keys[0]} / {keys[1]}")
+    return tuple(stats[k].flatten().float() for k in keys)  # type: ignore[return-value]
+
+
 class ParkformerPolicy(PreTrainedPolicy):
     """ParkFormer as a LeRobot policy.
 
@@ -584,6 +626,15 @@ class ParkformerPolicy(PreTrainedPolicy):
             self._state_stats = (mean, std)
         self.model = ParkformerModel(config)
         self.reset()
+
+    @classmethod
+    def from_pretrained(cls, pretrained_name_or_path: str | Path, **kwargs: Any) -> ParkformerPolicy:
+        """LeRobot's loader, plus the raw state statistics from a local checkpoint's saved preprocessor when the
+        decoding reads raw speeds (``decoding="sample_standing"``) and no ``dataset_stats`` were passed."""
+        policy = super().from_pretrained(pretrained_name_or_path, **kwargs)
+        if policy._state_stats is None and policy.config.decoding == "sample_standing":
+            policy._state_stats = saved_state_stats(Path(pretrained_name_or_path))
+        return policy
 
     def _read_dataset_bins(self, dataset_meta: Any) -> None:
         root = getattr(dataset_meta, "root", None)
@@ -669,7 +720,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         self.eval()
         self._check_batch(batch)
         memory, _ = self.model.encode(batch)
-        return self.model.generate(memory, self.config.n_future_steps, kwargs.get("generator"))
+        return self.model.generate(
+            memory, self.config.n_future_steps, kwargs.get("generator"), self._sample_first(batch)
+        )
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
@@ -678,7 +731,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         if not self._action_queue:
             self._check_batch(batch)
             memory, _ = self.model.encode(batch)
-            actions = self.model.generate(memory, self.config.n_action_steps, kwargs.get("generator"))
+            actions = self.model.generate(
+                memory, self.config.n_action_steps, kwargs.get("generator"), self._sample_first(batch)
+            )
             self._action_queue.extend(actions.transpose(0, 1))
         return self._action_queue.popleft()
 
@@ -722,6 +777,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         }
 
     # --- training ----------------------------------------------------------------------------------------
+    def _sample_first(self, batch: dict[str, Tensor]) -> Tensor | None:
+        """(B,) bool rows whose next pedal is sampled: the standing cars under ``decoding="sample_standing"``."""
+        if self.config.decoding != "sample_standing":
+            return None
+        speed = self._raw_state_entry(batch, 0, 'decoding="sample_standing"')  # m/s
+        return speed.abs() < self.config.standstill_speed
+
     def _raw_state_entry(self, batch: dict[str, Tensor], index: int, needed_by: str) -> Tensor:
         """(B,) entry ``index`` of the batch's ``observation.state`` with the MEAN_STD normalization undone."""
         if self._state_stats is None or self._state_stats[0].numel() <= index:

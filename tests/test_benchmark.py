@@ -380,6 +380,29 @@ def test_a_sampling_policy_row_repeats_bit_for_bit(tiny_checkpoint: Path, tmp_pa
     assert poses(tiny_checkpoint) != first
 
 
+def test_sample_standing_reads_the_state_statistics_of_the_saved_preprocessor(
+    tiny_checkpoint: Path, tmp_path: Path
+) -> None:
+    import json
+    import shutil
+
+    import torch
+
+    from lerobot_parkformer import ParkformerPolicy
+
+    assert ParkformerPolicy.from_pretrained(tiny_checkpoint)._state_stats is None  # greedy needs none
+    ckpt = tmp_path / "standing"
+    shutil.copytree(tiny_checkpoint, ckpt)
+    cfg = json.loads((ckpt / "config.json").read_text())
+    (ckpt / "config.json").write_text(json.dumps({**cfg, "decoding": "sample_standing"}))
+    mean, std = ParkformerPolicy.from_pretrained(ckpt)._state_stats
+    torch.testing.assert_close(mean, torch.zeros(4))  # the fixture's normalizer statistics
+    torch.testing.assert_close(std, torch.ones(4))
+    (ckpt / "policy_preprocessor.json").unlink()
+    with pytest.raises(ValueError, match="policy_preprocessor.json"):
+        ParkformerPolicy.from_pretrained(ckpt)
+
+
 def test_lerobot_eval_cli_on_a_checkpoint(tiny_checkpoint: Path, tmp_path: Path) -> None:
     from lerobot_parkformer.benchmark.runner import run_lerobot_eval
 

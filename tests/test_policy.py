@@ -79,6 +79,32 @@ def test_pedal_mass_decoding_picks_the_pedal_group_by_its_summed_probability():
     torch.testing.assert_close(first[same], greedy[same])
 
 
+def test_sample_standing_decoding_samples_only_a_standing_cars_first_pedal():
+    policy = _policy().eval()
+    obs = observation(synthetic_batch(16, seed=5))
+    obs[OBS_STATE][:, 0] = torch.tensor([0.0] * 8 + [1.0] * 8)  # rows 0-7 stand, 8-15 drive at 1 m/s
+    greedy = policy.predict_action_chunk(obs)
+    policy.config.decoding = "sample_standing"
+    # The raw speed is read through the state statistics: without them the error names the option.
+    with pytest.raises(ValueError, match="sample_standing"):
+        policy.predict_action_chunk(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    policy.config.temperature = 50.0  # nearly uniform: a sampled pedal differs from the arg-max
+    g = torch.Generator().manual_seed(0)
+    sampled = policy.predict_action_chunk(obs, generator=g)
+    torch.testing.assert_close(sampled[8:], greedy[8:])  # a moving car decodes exactly as greedy
+    assert (sampled[:8, 0, 0] != greedy[:8, 0, 0]).any()
+    _in_bins(sampled, policy.config.action_bins)
+    # Near zero temperature the draw is the arg-max again.
+    policy.config.temperature = 1e-4
+    torch.testing.assert_close(policy.predict_action_chunk(obs, generator=g), greedy)
+    # select_action goes through the same decoding.
+    policy.config.temperature = 50.0
+    policy.reset()
+    g = torch.Generator().manual_seed(0)
+    torch.testing.assert_close(policy.select_action(obs, generator=g)[8:], greedy[8:, 0])
+
+
 def test_action_queue_and_reset():
     policy = _policy(n_action_steps=2)
     obs = observation(synthetic_batch(2))

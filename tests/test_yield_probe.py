@@ -38,3 +38,23 @@ def test_frame_groups_pick_yield_onsets_and_sustained_yields():
     state[:, 0] = 0.0
     g = yield_probe.frame_groups(actions, state, peds, episode, radius=6.0)
     assert not any(m.any() for m in g.values())
+
+
+def test_standing_groups_split_the_stops_after_moving_by_label():
+    # Episode 0: stands at the start (pull-away label), moves, stops and holds, then pulls away; episode 1 starts
+    # standing with a hold label: no frame of it has moved yet.
+    speed = [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    pedal = [0.5, 0.5, -1.0, -1.0, 0.5, -1.0, 0.5]
+    episode = np.array([0, 0, 0, 0, 0, 1, 1])
+    actions = np.zeros((7, 3), np.float32)
+    actions[:, 0] = pedal
+    state = np.zeros((7, 4), np.float32)
+    state[:, 0] = speed
+    g = yield_probe.standing_groups(actions, state, episode)
+    go, hold = (g[k] for k in g)
+    assert go.tolist() == [False, False, False, False, True, False, False]
+    assert hold.tolist() == [False, False, True, True, False, False, False]
+    # A reversing car (negative speed) has moved too.
+    state[1, 0] = -1.0
+    g2 = yield_probe.standing_groups(actions, state, episode)
+    assert all((g2[k] == g[k]).all() for k in g)
