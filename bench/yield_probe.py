@@ -35,6 +35,8 @@ from gym_parking.pedestrians import nearest_pedestrian_distance
 
 BRAKE = min(DEFAULT_ACTION_BINS.axis_values()[0]) + 1e-6
 """A pedal at or below this is a full brake: the lowest throttle/brake bin (as the policy's loss weights test it)."""
+MOVING_SPEED = 0.3
+"""|speed| (m/s) above which a frame counts as moving for the frame groups."""
 
 
 # ---------------------------------------------------------------------------------------------- frames probe
@@ -47,7 +49,7 @@ def frame_groups(
     """
     near = nearest_pedestrian_distance(pedestrians) < radius
     brake = actions[:, 0] <= BRAKE
-    moving = np.abs(state[:, 0]) > 0.3
+    moving = np.abs(state[:, 0]) > MOVING_SPEED
     same_episode = np.r_[False, episode[1:] == episode[:-1]]
     onset = brake & ~np.r_[False, brake[:-1]] & same_episode
     return {
@@ -69,10 +71,12 @@ def standing_groups(actions: np.ndarray, state: np.ndarray, episode: np.ndarray)
     speed = np.abs(state[:, 0])
     standing = speed < VehicleParams().standstill_speed
     brake = actions[:, 0] <= BRAKE
-    moved = np.zeros(len(speed), dtype=bool)  # the car has moved by this frame of its episode
-    for ep in np.unique(episode):
-        idx = np.flatnonzero(episode == ep)
-        moved[idx] = np.maximum.accumulate(speed[idx] > 0.3)
+    # The car has moved by this frame of its episode (frames are stored episode after episode): the count of
+    # moving frames so far exceeds the count before the episode's first frame.
+    moving_so_far = np.cumsum(speed > MOVING_SPEED)
+    first = np.flatnonzero(np.r_[True, episode[1:] != episode[:-1]])
+    before = (moving_so_far - (speed > MOVING_SPEED))[first]
+    moved = moving_so_far > np.repeat(before, np.diff(np.r_[first, len(speed)]))
     return {
         "standing after moving, the label pulls away": standing & moved & ~brake,
         "standing after moving, the label holds": standing & moved & brake,
