@@ -405,3 +405,46 @@ def _train_log_freq(d: Path) -> int | None:
             except (ValueError, json.JSONDecodeError):
                 return None
     return None
+
+
+def scatter_plot(
+    points: list[tuple[float, float, str]],
+    title: str,
+    path: str | Path,
+    xlabel: str,
+    ylabel: str,
+    diagonal: float | None = None,
+) -> str:
+    """Scatter of (x, y, label) points as a PNG (OpenCV); both axes start at 0. Points with a non-empty label are
+    drawn larger and named. ``diagonal``: draw the line x + y = diagonal (points on it have the same sum)."""
+    w, h = 640, 480
+    left, right, top, bottom = 60, 20, 40, 50
+    img = _canvas(w, h)
+    _text(img, title, (left, 24), 0.5)
+    finite = [(x, y, s) for x, y, s in points if math.isfinite(x) and math.isfinite(y)]
+    x_hi = max([x for x, _, _ in finite] + [diagonal or 0.0, 1.0]) * 1.1
+    y_hi = max([y for _, y, _ in finite] + [diagonal or 0.0, 1.0]) * 1.1
+    pw, ph = w - left - right, h - top - bottom
+
+    def px(x: float, y: float) -> tuple[int, int]:
+        return left + int(pw * x / x_hi), top + ph - int(ph * y / y_hi)
+
+    for i in range(6):
+        xv, yv = x_hi * i / 5, y_hi * i / 5
+        cv2.line(img, (left, px(0, yv)[1]), (w - right, px(0, yv)[1]), (225, 225, 225), 1)
+        cv2.line(img, (px(xv, 0)[0], top), (px(xv, 0)[0], top + ph), (235, 235, 235), 1)
+        _text(img, f"{yv:.3g}", (8, px(0, yv)[1] + 4), 0.38)
+        _text(img, f"{xv:.3g}", (px(xv, 0)[0] - 10, top + ph + 16), 0.38)
+    if diagonal is not None and diagonal > 0:
+        cv2.line(img, px(0, diagonal), px(diagonal, 0), (150, 150, 150), 1, AA)
+    for x, y, s in finite:
+        if s:
+            cv2.circle(img, px(x, y), 5, _PALETTE[3], -1, AA)
+            _text(img, s, (px(x, y)[0] + 7, px(x, y)[1] - 5), 0.4, _PALETTE[3])
+        else:
+            cv2.circle(img, px(x, y), 3, _PALETTE[0], -1, AA)
+    _text(img, xlabel, (w // 2 - 60, h - 12), 0.42)
+    _text(img, ylabel, (left + 6, top + 14), 0.42)  # inside the frame: the title holds the top margin
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    cv2.imwrite(str(path), img[..., ::-1])
+    return str(path)
