@@ -109,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
     level = reference["pedestrian_hit"] + reference["timeout"] if reference else None
     scatter_plot(
         [(r["pedestrian_hit"], r["timeout"], r["row"] if r["row"] in args.label else "") for r in rows],
-        title=f"{args.scenario}: pedestrian hits against timeouts ({len(rows)} networks)",
+        title=f"{args.scenario}: pedestrian hits against timeouts ({len(rows)} rows)",
         path=args.output_dir / f"frontier_{args.scenario}.png",
         xlabel="pedestrian hits (% of runs)",
         ylabel="timeouts (% of runs)",
