@@ -124,17 +124,12 @@ def network_scores(checkpoint: str, ds: Any, frames: np.ndarray, batch_size: int
     """A checkpoint's probability of a throttle as its next pedal on dataset ``frames`` (indices) -> (len,)."""
     import torch
 
-    from gym_parking.features import OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_STATE
     from lerobot_parkformer.benchmark.runner import load_policy
 
     lp = load_policy(checkpoint, "perpendicular", device="cpu")
     out = []
     for b in range(0, len(frames), batch_size):
-        items = [ds[int(i)] for i in frames[b : b + batch_size]]
-        batch = {
-            k: torch.stack([it[k] for it in items]) for k in (OBS_STATE, OBS_GOAL, OBS_PEDESTRIANS, OBS_BEV)
-        }
-        batch["task"] = [""] * len(items)
+        batch = yield_probe.dataset_batch(ds, frames[b : b + batch_size])
         with torch.inference_mode():
             out.append(lp.policy.pedal_go_probability(lp.preprocessor(batch)).numpy())
     return np.concatenate(out)

@@ -83,11 +83,26 @@ def standing_groups(actions: np.ndarray, state: np.ndarray, episode: np.ndarray)
     }
 
 
+def dataset_batch(ds: Any, idx: np.ndarray) -> dict[str, Any]:
+    """The policy inputs of dataset frames ``idx`` as one unprocessed batch: state, goal, walkers, BEV stacked along
+    a new first axis, and an empty task per frame (what the preprocessor expects)."""
+    import torch
+
+    from gym_parking.features import OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_STATE
+
+    items = [ds[int(i)] for i in idx]
+    batch: dict[str, Any] = {
+        k: torch.stack([it[k] for it in items]) for k in (OBS_STATE, OBS_GOAL, OBS_PEDESTRIANS, OBS_BEV)
+    }
+    batch["task"] = [""] * len(items)
+    return batch
+
+
 def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
     import torch
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from gym_parking.features import OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_STATE
+    from gym_parking.features import OBS_BEV, OBS_PEDESTRIANS, OBS_STATE
     from gym_parking.rig import BEV_CLASSES
     from lerobot_parkformer.benchmark.runner import load_policy
 
@@ -105,17 +120,13 @@ def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
 
     def first_pedals(idx: np.ndarray) -> dict[str, np.ndarray]:
         """The first decoded pedal (len(idx),) of each input variant, the frames loaded once."""
-        items = [ds[int(i)] for i in idx]
-        raw = {
-            k: torch.stack([it[k] for it in items]) for k in (OBS_STATE, OBS_GOAL, OBS_PEDESTRIANS, OBS_BEV)
-        }
+        raw = dataset_batch(ds, idx)
         out = {}
         for variant in variants:
             batch = dict(raw)
             if variant == "no pedestrians":
                 batch[OBS_PEDESTRIANS] = torch.zeros_like(raw[OBS_PEDESTRIANS])
                 batch[OBS_BEV] = raw[OBS_BEV] & keep_bits
-            batch["task"] = [""] * len(idx)
             batch = lp.preprocessor(batch)
             if variant == "no acceleration":
                 batch[OBS_STATE][:, 1] = 0.0  # the normalized dataset mean
