@@ -116,37 +116,10 @@ car's own arc at the current road-wheel angle (a kinematic roll-out over the gua
 gear or in both directions, and a straight corridor both ways."""
 
 
-def arc_poses(
-    rear: tuple[float, float, float], direction: int, curvature: float, length: float, step: float = 0.5
-) -> np.ndarray:
-    """Rear-axle poses (N + 1, 3) along a constant-curvature arc from ``rear``, driven ``direction`` (+1 forward,
-    -1 reverse) for ``length`` m in steps of ``step`` (the first row is ``rear`` itself)."""
-    s = np.arange(0.0, length + 1e-9, step) * direction
-    x0, y0, yaw0 = rear
-    yaw = yaw0 + curvature * s
-    if abs(curvature) < 1e-9:
-        x, y = x0 + s * math.cos(yaw0), y0 + s * math.sin(yaw0)
-    else:
-        x = x0 + (np.sin(yaw) - math.sin(yaw0)) / curvature
-        y = y0 - (np.cos(yaw) - math.cos(yaw0)) / curvature
-    return np.stack([x, y, yaw], axis=1)
-
-
-def creep_times(
-    speed: float, length: float, step: float = 0.5, accel: float = 1.5, cap: float = 2.0
-) -> np.ndarray:
-    """Times (N + 1,) a car at |``speed``| reaches each ``step`` along ``length`` m, accelerating at ``accel`` up
-    to ``cap`` m/s (the forecast of ``PathTracker.forecast`` on one segment, without the plan's profile)."""
-    d = np.arange(0.0, length + 1e-9, step)
-    v0 = min(abs(speed), cap)
-    d_acc = (cap * cap - v0 * v0) / (2 * accel)  # distance to reach the cap
-    t_acc = (np.sqrt(v0 * v0 + 2 * accel * np.minimum(d, d_acc)) - v0) / accel
-    return t_acc + np.maximum(d - d_acc, 0.0) / cap
-
-
 def proxy_hazards(expert: Any, obs: dict[str, Any]) -> np.ndarray:
     """The guard's ``hazard`` on each path of ``PROXY_NAMES`` for this observation -> (4,) float32 (the plan's one
     0 when there is no plan left to drive)."""
+    from gym_parking.expert.controller import arc_poses, creep_times
     from gym_parking.expert.expert import ego_pose_from_obs
     from gym_parking.expert.geometry import centre_to_rear
 

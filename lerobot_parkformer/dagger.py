@@ -64,6 +64,7 @@ class DaggerDriver:
         expert_opening_margin: the labelling expert's street plans hold this clearance over their opening, m
             (``gym_parking.expert.with_opening_margin``; None: its usual margins).
         replan_while_moving: the labelling expert re-plans on the move (``ExpertConfig.replan_while_moving``).
+        yield_path: whose swept path the labelling expert's pedestrian guard checks (``YieldConfig.path``).
     """
 
     def __init__(
@@ -75,6 +76,7 @@ class DaggerDriver:
         takeover_steps: int = 10,
         expert_opening_margin: float | None = None,
         replan_while_moving: bool = False,
+        yield_path: str = "plan",
     ) -> None:
         import torch
 
@@ -97,6 +99,7 @@ class DaggerDriver:
             ExpertConfig(),
             max_replans=DAGGER_MAX_REPLANS_MOVING if replan_while_moving else DAGGER_MAX_REPLANS,
             replan_while_moving=replan_while_moving,
+            yielding=replace(ExpertConfig().yielding, path=yield_path),
         )
         if expert_opening_margin is not None:
             expert_config = with_opening_margin(expert_config, expert_opening_margin)

@@ -20,8 +20,20 @@ from gym_parking.expert import (
     with_opening_margin,
 )
 from gym_parking.expert.cli import main as cli_main
-from gym_parking.expert.controller import PedestrianGuard, gear_segments, speed_profile
-from gym_parking.expert.expert import OPENING_LENGTH, ego_pose_from_obs, wrong_gear_to_brake
+from gym_parking.expert.controller import (
+    PedestrianGuard,
+    YieldConfig,
+    arc_poses,
+    creep_times,
+    gear_segments,
+    speed_profile,
+)
+from gym_parking.expert.expert import (
+    OPENING_LENGTH,
+    ego_pose_from_obs,
+    expert_config_from_dict,
+    wrong_gear_to_brake,
+)
 from gym_parking.expert.geometry import (
     ClearanceMap,
     Primitive,
@@ -330,12 +342,13 @@ def test_guard_predicts_conflicts_in_space_and_time() -> None:
     assert guard.hazard(obs, ego, swept, times)
 
 
-def _yield_episode(scenario: str, seed: int, ped_speed: float):
+def _yield_episode(scenario: str, seed: int, ped_speed: float, yield_path: str = "plan"):
     """Put one pedestrian that walks into the expert's path and stands there for 3 s."""
     env = _env(scenario, max_pedestrians=1)
     obs, _ = env.reset(seed=seed)
     u = env.unwrapped
-    expert = ParkingExpert(snap=True)
+    config = ExpertConfig(yielding=YieldConfig(path=yield_path))
+    expert = ParkingExpert(config, snap=True)
     expert.reset(env)
     path = expert.tracker.path
     # The first point of the path 5 m away from the start (rear-axle path -> car body centre), crossed at
@@ -375,9 +388,19 @@ def _yield_episode(scenario: str, seed: int, ped_speed: float):
             return info, log, expert
 
 
-@pytest.mark.parametrize("scenario,seed", [("perpendicular", 2), ("parallel", 3)])
-def test_expert_yields_to_a_pedestrian_in_its_path_then_resumes(scenario: str, seed: int) -> None:
-    info, log, expert = _yield_episode(scenario, seed, ped_speed=1.0)
+@pytest.mark.parametrize(
+    "scenario,seed,yield_path",
+    [
+        ("perpendicular", 2, "plan"),
+        ("parallel", 3, "plan"),
+        ("perpendicular", 2, "arc"),
+        ("parallel", 3, "arc"),
+    ],
+)
+def test_expert_yields_to_a_pedestrian_in_its_path_then_resumes(
+    scenario: str, seed: int, yield_path: str
+) -> None:
+    info, log, expert = _yield_episode(scenario, seed, ped_speed=1.0, yield_path=yield_path)
     t, v, gap, paused, active = (np.array(c, dtype=float) for c in zip(*log, strict=True))
     assert not info["is_collision"], info
     assert info["is_success"], info
@@ -704,3 +727,60 @@ def test_replan_while_moving_keeps_the_brake_when_the_fresh_path_starts_the_othe
     assert all(
         pedal == -1.0 and rev == 0.0 and reason == "shift" and n == 0 for pedal, rev, _, reason, n in seen
     )
+
+
+# ---------------------------------------------------------------------------------------------- yield paths
+def test_arc_poses_straight_and_curved() -> None:
+    straight = arc_poses((1.0, 2.0, math.pi / 2), -1, 0.0, 2.0)
+    # reversing north-facing: south along x = 1, heading kept
+    assert np.allclose(straight[:, 0], 1.0)
+    assert np.allclose(straight[:, 1], [2.0, 1.5, 1.0, 0.5, 0.0])
+    assert np.allclose(straight[:, 2], math.pi / 2)
+    k = 0.2  # a 5 m radius left turn from the origin facing east: the centre is at (0, 5)
+    arc = arc_poses((0.0, 0.0, 0.0), 1, k, 3.0)
+    assert np.allclose(np.hypot(arc[:, 0], arc[:, 1] - 5.0), 5.0)
+    assert np.allclose(arc[:, 2], k * np.arange(0.0, 3.01, 0.5))
+    assert arc[1, 0] > 0 and arc[1, 1] > 0  # ahead and to the left
+    chords = np.hypot(*np.diff(arc[:, :2], axis=0).T)  # 0.5 m of arc apart: chord 2 R sin(k s / 2)
+    assert np.allclose(chords, 2 * 5.0 * math.sin(0.2 * 0.5 / 2))
+    back = arc_poses((0.0, 0.0, 0.0), -1, k, 3.0)  # reversing with the wheel left: behind, to the left
+    assert back[1, 0] < 0 and back[1, 1] > 0
+    assert np.allclose(np.hypot(back[:, 0], back[:, 1] - 5.0), 5.0)
+
+
+def test_creep_times() -> None:
+    t = creep_times(0.0, 6.0, accel=1.5, cap=2.0)
+    assert t[0] == 0.0 and np.all(np.diff(t) > 0)
+    # 2 m/s is reached after 4 / 3 m (in 4 / 3 s); then at the cap
+    assert t[-1] == pytest.approx(4 / 3 + (6.0 - 4 / 3) / 2.0)
+    assert np.allclose(creep_times(2.0, 6.0, cap=2.0), np.arange(0.0, 6.01, 0.5) / 2.0)
+    assert creep_times(-5.0, 1.0, cap=2.0)[-1] == pytest.approx(0.5)  # faster than the cap: the cap
+
+
+def test_yield_path_is_checked_and_set_from_a_dict() -> None:
+    with pytest.raises(ValueError, match="YieldConfig.path"):
+        YieldConfig(path="corridor")
+    cfg = expert_config_from_dict({"yielding": {"path": "arc"}, "max_replans": 6})
+    assert cfg.yielding.path == "arc" and cfg.max_replans == 6
+    assert cfg.yielding.lookahead == YieldConfig().lookahead  # the rest is the default
+    with pytest.raises(ValueError, match="no field"):
+        expert_config_from_dict({"yielding": {"pathh": "arc"}})
+
+
+def test_arc_guard_checks_the_cars_own_arc_not_the_plan() -> None:
+    """Standing with the wheel straight: a walker standing just ahead holds the arc guard in forward gear and
+    not in reverse; the plan guard follows the plan whichever way the car's arc goes."""
+    env = _env("perpendicular", max_pedestrians=1)
+    obs, _ = env.reset(seed=2)
+    arc = ParkingExpert(ExpertConfig(yielding=YieldConfig(path="arc")))
+    arc.reset(env)
+    rear = (0.0, 0.0, 0.0)
+    fwd, t_fwd = arc._yield_path(rear, 0.0, 0.0, reverse=False)
+    back, _ = arc._yield_path(rear, 0.0, 0.0, reverse=True)
+    assert np.all(fwd[1:, 0] > 0) and np.all(back[1:, 0] < 0) and np.allclose(fwd[:, 1], 0.0)
+    assert np.allclose(t_fwd, creep_times(0.0, YieldConfig().lookahead))
+    both = ParkingExpert(ExpertConfig(yielding=YieldConfig(path="plan_or_arc")))
+    both.reset(env)
+    poses, times = both._yield_path(rear, 0.0, 0.0, reverse=False)
+    plan_poses, _ = both._swept(rear, 0.0)
+    assert len(poses) == len(plan_poses) + len(fwd) == len(times)

@@ -178,6 +178,12 @@ def _making_text(info: dict[str, Any]) -> str:
             f"\n- street: the expert plans the first metres of each path with {opening:g} m clearance to parked "
             "cars and kerb where it can (a wider opening)"
         )
+    yield_path = settings.get("expert_yield_path", "plan")
+    if yield_path != "plan":
+        lane_ends += (
+            f"\n- the expert's pedestrian guard checks the `{yield_path}` path (`YieldConfig.path`; the car's own arc "
+            "at its wheel angle rather than only its plan)"
+        )
     return f"""- generator: `parking-dataset record`, settings fingerprint `{info["settings_fingerprint"]}`; full
   settings in `meta/parking_dataset.json`
 - target slots: split `{settings["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones){lane_ends}

@@ -190,6 +190,14 @@ def build_parser() -> argparse.ArgumentParser:
         "kerb first, then as usual (a wider opening; gym_parking.expert.with_opening_margin). Default: off",
     )
     rec.add_argument(
+        "--expert-yield-path",
+        default=RecordSettings.expert_yield_path,
+        choices=("plan", "arc", "plan_or_arc"),
+        help="whose swept path the expert's pedestrian guard checks, driving or labelling: plan (its planned path; "
+        "default), arc (the car's own arc at its wheel angle in the gear it asks for: waits that follow what a "
+        "policy sees), or plan_or_arc",
+    )
+    rec.add_argument(
         "--max-steps",
         type=int,
         default=None,
@@ -355,6 +363,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
         start_distance=args.start_distance,
         start_side=args.start_side,
         expert_opening_margin=args.expert_opening_margin,
+        expert_yield_path=args.expert_yield_path,
         min_pedestrians=args.min_pedestrians,
         pedestrian_start_window_s=args.pedestrian_start_window,
         pedestrian_crossing_share=args.pedestrian_crossing_share,

@@ -7,6 +7,7 @@ build their own and so that the name can go into the dataset's metadata.
 from __future__ import annotations
 
 import importlib
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
@@ -32,15 +33,19 @@ def make_driver(
     takeover_steps: int = 10,
     expert_opening_margin: float | None = None,
     replan_while_moving: bool = False,
+    yield_path: str = "plan",
 ) -> Driver:
     """Build the driver called ``name``: ``expert``, ``dagger`` (``policy_path`` drives, the expert labels; see
     ``lerobot_parkformer.dagger``) or ``package.module:callable`` (a class or factory). ``expert_opening_margin``:
     the expert's street plans hold their opening to this clearance (``gym_parking.expert.with_opening_margin``).
-    ``replan_while_moving``: dagger only, the labelling expert re-plans on the move (``ExpertConfig``)."""
+    ``replan_while_moving``: dagger only, the labelling expert re-plans on the move (``ExpertConfig``).
+    ``yield_path``: whose swept path the expert's pedestrian guard checks (``YieldConfig.path``)."""
     if expert_opening_margin is not None and name not in (DAGGER, EXPERT):
         raise ValueError(f"expert_opening_margin applies to the expert and dagger drivers, not {name!r}")
     if replan_while_moving and name != DAGGER:
         raise ValueError(f"replan_while_moving applies to the dagger driver, not {name!r}")
+    if yield_path != "plan" and name not in (DAGGER, EXPERT):
+        raise ValueError(f"yield_path applies to the expert and dagger drivers, not {name!r}")
     if name == DAGGER:
         if policy_path is None:
             raise ValueError("The dagger driver needs the policy checkpoint that drives (--dagger PATH)")
@@ -53,6 +58,7 @@ def make_driver(
             takeover_steps=takeover_steps,
             expert_opening_margin=expert_opening_margin,
             replan_while_moving=replan_while_moving,
+            yield_path=yield_path,
         )
     if name == EXPERT:
         try:
@@ -64,7 +70,7 @@ def make_driver(
             ) from err
         # The expert snaps its own control to the dataset's bins, so what it believes it commanded is what the env
         # executes (the recorder snaps again, which leaves a snapped value unchanged).
-        config = ExpertConfig()
+        config = replace(ExpertConfig(), yielding=replace(ExpertConfig().yielding, path=yield_path))
         if expert_opening_margin is not None:
             config = with_opening_margin(config, expert_opening_margin)
         return ParkingExpert(config, snap=DEFAULT_ACTION_BINS)
@@ -86,4 +92,5 @@ def driver_for(settings: RecordSettings) -> Driver:
         settings.dagger_takeover_steps,
         settings.expert_opening_margin,
         settings.dagger_replan_moving,
+        settings.expert_yield_path,
     )

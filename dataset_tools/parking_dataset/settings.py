@@ -38,6 +38,7 @@ _LATER_FIELDS: dict[str, Any] = {
     "start_side": "any",
     "expert_opening_margin": None,
     "dagger_replan_moving": False,
+    "expert_yield_path": "plan",
     "min_pedestrians": PedestrianTraffic.min_count,
     "pedestrian_start_window_s": PedestrianTraffic.start_window_s,
     "pedestrian_crossing_share": PedestrianTraffic.crossing_share,
@@ -148,6 +149,10 @@ class RecordSettings:
     """Street only: the expert (driving, or labelling a DAgger run) plans each path's first metres with this hard
     clearance to parked cars and kerb first (``gym_parking.expert.with_opening_margin``), m; None: its usual
     margins."""
+    expert_yield_path: str = "plan"
+    """Whose swept path the expert's pedestrian guard checks, driving or labelling (``YieldConfig.path``): ``plan``
+    (its planned path: the labels of every set before session 37), ``arc`` (the car's own arc at its road-wheel
+    angle in the gear it asks for: waits that follow what the policy sees) or ``plan_or_arc``."""
 
     def __post_init__(self) -> None:
         if self.episodes < 1:
@@ -181,6 +186,12 @@ class RecordSettings:
         m = self.expert_opening_margin
         if m is not None and not (math.isfinite(m) and m > 0):
             raise ValueError(f"expert_opening_margin must be a positive number of metres, got {m}")
+        from gym_parking.expert.controller import YIELD_PATHS
+
+        if self.expert_yield_path not in YIELD_PATHS:
+            raise ValueError(
+                f"expert_yield_path must be one of {YIELD_PATHS}, got {self.expert_yield_path!r}"
+            )
         if not (0.0 <= self.dagger_expert_share <= 1.0):
             raise ValueError(f"dagger_expert_share must be in [0, 1], got {self.dagger_expert_share}")
         if self.dagger_stall_takeover_s is not None and (

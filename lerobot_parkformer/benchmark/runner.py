@@ -86,12 +86,12 @@ def _check_run(env, run: Run) -> None:
 
 # ============================================================================================== expert
 def make_expert(**kwargs):
-    """The scripted expert (``gym_parking.expert.ParkingExpert``)."""
-    try:
-        from gym_parking.expert import ParkingExpert
-    except ImportError:
-        from gym_parking.expert.expert import ParkingExpert
+    """The scripted expert (``gym_parking.expert.ParkingExpert``). A ``config`` given as a dict (the benchmark's
+    ``--expert-kwargs`` JSON) replaces fields of the default ``ExpertConfig`` (``expert_config_from_dict``)."""
+    from gym_parking.expert.expert import ParkingExpert, expert_config_from_dict
 
+    if isinstance(kwargs.get("config"), dict):
+        kwargs["config"] = expert_config_from_dict(kwargs["config"])
     return ParkingExpert(**kwargs)
 
 

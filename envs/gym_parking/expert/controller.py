@@ -357,6 +357,47 @@ class YieldConfig:
     """A pedestrian slower than this counts as standing; its last faster velocity is also predicted, m/s."""
     clear_steps: int = 2
     """Go again only after this many clear control steps in a row."""
+    path: str = "plan"
+    """Whose swept path is checked, one of :data:`YIELD_PATHS`: ``plan``, the planned path over the lookahead with
+    the tracker's forecast times; ``arc``, the car's own arc at the current road-wheel angle in the gear the control
+    asks for, over the same lookahead with :func:`creep_times` (a path that a policy sees: its state and its own
+    gear, no plan); ``plan_or_arc``, hold if either says so."""
+
+    def __post_init__(self) -> None:
+        if self.path not in YIELD_PATHS:
+            raise ValueError(f"YieldConfig.path must be one of {YIELD_PATHS}, got {self.path!r}")
+
+
+YIELD_PATHS = ("plan", "arc", "plan_or_arc")
+"""The swept paths ``PedestrianGuard`` may check (``YieldConfig.path``)."""
+
+
+def arc_poses(
+    rear: tuple[float, float, float], direction: int, curvature: float, length: float, step: float = 0.5
+) -> np.ndarray:
+    """Rear-axle poses (N + 1, 3) along a constant-curvature arc from ``rear``, driven ``direction`` (+1 forward,
+    -1 reverse) for ``length`` m in steps of ``step`` (the first row is ``rear`` itself)."""
+    s = np.arange(0.0, length + 1e-9, step) * direction
+    x0, y0, yaw0 = rear
+    yaw = yaw0 + curvature * s
+    if abs(curvature) < 1e-9:
+        x, y = x0 + s * math.cos(yaw0), y0 + s * math.sin(yaw0)
+    else:
+        x = x0 + (np.sin(yaw) - math.sin(yaw0)) / curvature
+        y = y0 - (np.cos(yaw) - math.cos(yaw0)) / curvature
+    return np.stack([x, y, yaw], axis=1)
+
+
+def creep_times(
+    speed: float, length: float, step: float = 0.5, accel: float = 1.5, cap: float = 2.0
+) -> np.ndarray:
+    """Times (N + 1,) a car at |``speed``| reaches each ``step`` along ``length`` m, accelerating at ``accel`` up
+    to ``cap`` m/s (``PathTracker.forecast`` on one straight segment, without a plan's speed profile)."""
+    d = np.arange(0.0, length + 1e-9, step)
+    v0 = min(abs(speed), cap)
+    d_acc = (cap * cap - v0 * v0) / (2 * accel)  # distance to reach the cap
+    t_acc = (np.sqrt(v0 * v0 + 2 * accel * np.minimum(d, d_acc)) - v0) / accel
+    return t_acc + np.maximum(d - d_acc, 0.0) / cap
 
 
 def pedestrians_world(

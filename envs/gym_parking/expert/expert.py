@@ -26,7 +26,7 @@ import numpy as np
 
 from ..env import ParkingEnv, slot_errors
 from ..vehicle import VehicleParams, gear_change_pending, wrap_angle
-from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig
+from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig, arc_poses, creep_times
 from .geometry import ClearanceMap, centre_to_rear
 from .planner import OPENING_LENGTH, GoalSpec, Planner, PlannerConfig, PlanResult
 
@@ -101,6 +101,29 @@ class ExpertConfig:
     see, wanted. False gives the labels of the DAgger sets of sessions 11-24."""
     moving_replan_interval: int = 5
     """... after a fresh path that starts the other way (or none), steps before the next try on the move."""
+
+
+def expert_config_from_dict(data: dict[str, Any]) -> ExpertConfig:
+    """An ``ExpertConfig`` with the fields of ``data`` replaced (a JSON-able dict, e.g. from a command line:
+    ``{"yielding": {"path": "arc"}, "max_replans": 6}``); a nested dict replaces fields of a nested dataclass
+    (``yielding``, ``tracker``). Unknown names raise a ValueError that names them."""
+    import dataclasses
+
+    def build(base: Any, values: dict[str, Any], where: str) -> Any:
+        names = {f.name for f in dataclasses.fields(base)}
+        unknown = sorted(set(values) - names)
+        if unknown:
+            raise ValueError(f"{where} has no field(s) {unknown}; fields: {sorted(names)}")
+        changes = {}
+        for k, v in values.items():
+            cur = getattr(base, k)
+            if isinstance(v, dict) and dataclasses.is_dataclass(cur):
+                changes[k] = build(cur, v, f"{where}.{k}")
+            else:
+                changes[k] = tuple(v) if isinstance(cur, tuple) and isinstance(v, list) else v
+        return replace(base, **changes)
+
+    return build(ExpertConfig(), dict(data), "ExpertConfig")
 
 
 def with_opening_margin(
@@ -340,7 +363,7 @@ class ParkingExpert:
         pedal = out.pedal
         self.last_reason = out.reason
         if not self.tracker.finished:
-            swept, times = self._swept(rear, speed)
+            swept, times = self._yield_path(rear, speed, steer, out.reverse)
             if self.guard.must_hold(obs["pedestrians"], centre, swept, times):
                 if pedal > -1.0 or abs(speed) >= p.standstill_speed:
                     self.holds += 1
@@ -360,6 +383,23 @@ class ParkingExpert:
         idx, times = tr.forecast(speed, self.config.yielding.lookahead)
         poses = np.stack([tr.path.x[idx], tr.path.y[idx], tr.path.yaw[idx]], axis=1)
         return np.concatenate([np.array([rear]), poses], axis=0), np.concatenate([[0.0], times])
+
+    def _yield_path(
+        self, rear: tuple[float, float, float], speed: float, steer: float, reverse: bool
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The poses and times the pedestrian guard checks (``YieldConfig.path``): the plan's swept path, the
+        car's arc at the road-wheel angle ``steer`` (rad) in the gear the control asks for (``reverse``), or both
+        (their poses and times joined, so a hazard on either holds)."""
+        which = self.config.yielding.path
+        if which == "plan":
+            return self._swept(rear, speed)
+        look = self.config.yielding.lookahead
+        arc = arc_poses(rear, -1 if reverse else 1, math.tan(steer) / self.params.wheelbase, look)
+        arc_t = creep_times(speed, look)
+        if which == "arc":
+            return arc, arc_t
+        swept, times = self._swept(rear, speed)
+        return np.concatenate([swept, arc]), np.concatenate([times, arc_t])
 
     def _goal_errors(self, centre: tuple[float, float, float]) -> tuple[float, float]:
         """(position error m, orientation error deg) of a body-centre pose against the target slot."""
