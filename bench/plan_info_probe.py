@@ -11,8 +11,9 @@ moving (``yield_probe.standing_groups``) with the feature sets of the standing-i
 
 - the plan: 12 points of the planned rear-axle path over the guard's 6 m lookahead (ego-frame position, heading
   and driving direction of each, the time the expert forecasts to reach it), the planned gear and curvature now;
-- the plan and the guard's state: whether a walker is predicted on the swept path now (``PedestrianGuard.hazard``)
-  and the guard's count of clear steps before this one (its hysteresis).
+- the plan and the guard's state: whether a walker is predicted on the path the guard checks now
+  (``PedestrianGuard.hazard``; the plan's, unless ``--yield-path`` says otherwise) and the guard's count of clear
+  steps before this one (its hysteresis).
 
 A held-out AUC near 1 with the plan says the wait is a function of the plan that the network does not see; one that
 stays near the walkers-only figure says the label's noise lies elsewhere. The labels' reasons on the standing frames
@@ -90,8 +91,9 @@ def plan_features(expert: Any, obs: dict[str, Any]) -> np.ndarray:
     return out
 
 
-def guard_features(expert: Any, obs: dict[str, Any], clear_before: int) -> np.ndarray:
-    """Whether the guard sees a walker on the swept path now, and its clear-step count before this step -> (2,)."""
+def guard_features(expert: Any, obs: dict[str, Any], label: np.ndarray, clear_before: int) -> np.ndarray:
+    """Whether the guard sees a walker on the path it checks now (``YieldConfig.path``; for ``arc`` the label's
+    gear), and its clear-step count before this step -> (2,)."""
     from gym_parking.expert.expert import ego_pose_from_obs
     from gym_parking.expert.geometry import centre_to_rear
 
@@ -100,7 +102,8 @@ def guard_features(expert: Any, obs: dict[str, Any], clear_before: int) -> np.nd
     if tr is not None and not tr.finished:
         centre = ego_pose_from_obs(obs, *expert.slot)
         rear = centre_to_rear(*centre, expert.params.rear_axle_offset)
-        swept, times = expert._swept(rear, float(obs["agent_pos"][0]))
+        speed, _, steer, _ = (float(v) for v in obs["agent_pos"])
+        swept, times = expert._yield_path(rear, speed, steer, bool(label[2] > 0.5))
         hazard = float(expert.guard.hazard(obs["pedestrians"], centre, swept, times))
     return np.array([hazard, min(clear_before, expert.guard.cfg.clear_steps)], dtype=np.float32)
 
@@ -149,7 +152,12 @@ def proxy_hazards(expert: Any, obs: dict[str, Any]) -> np.ndarray:
 
 
 def drive(
-    driver_path: str | None, episodes: int, seed: int, expert_share: float, scenario: str
+    driver_path: str | None,
+    episodes: int,
+    seed: int,
+    expert_share: float,
+    scenario: str,
+    yield_path: str = "plan",
 ) -> dict[str, Any]:
     """Drive ``episodes`` episodes (seeds ``seed`` onwards) and record, per step, what the network sees, the label,
     the labelling expert's plan and guard features, the label's reason and, on standing steps, the driving
@@ -173,6 +181,7 @@ def drive(
         dagger_expert_share=expert_share,
         start_distance=(6.5, 8.5),
         start_side="ahead",
+        expert_yield_path=yield_path,
     )
     env = make_env(scenario, settings)
     driver = driver_for(settings)
@@ -196,7 +205,7 @@ def drive(
             rows["action"].append(np.asarray(label, dtype=np.float32))
             rows["episode"].append(i)
             rows["plan"].append(plan_features(expert, obs))
-            rows["guard"].append(guard_features(expert, obs, clear_before))
+            rows["guard"].append(guard_features(expert, obs, label, clear_before))
             rows["proxy"].append(proxy_hazards(expert, obs))
             reasons.append(expert.last_reason)
             standing = abs(float(obs["agent_pos"][0])) < expert.params.standstill_speed
@@ -214,23 +223,29 @@ def drive(
     return out
 
 
-def _drive_chunk(job: tuple[str | None, int, int, float, str]) -> dict[str, Any]:
+def _drive_chunk(job: tuple[str | None, int, int, float, str, str]) -> dict[str, Any]:
     return drive(*job)
 
 
 def drive_parallel(
-    driver_path: str | None, episodes: int, seed: int, expert_share: float, scenario: str, workers: int
+    driver_path: str | None,
+    episodes: int,
+    seed: int,
+    expert_share: float,
+    scenario: str,
+    workers: int,
+    yield_path: str = "plan",
 ) -> dict[str, Any]:
     """``drive`` split over ``workers`` processes in contiguous seed ranges, joined in seed order (the same
     frames as one process gives)."""
     if workers <= 1:
-        return drive(driver_path, episodes, seed, expert_share, scenario)
+        return drive(driver_path, episodes, seed, expert_share, scenario, yield_path)
     import multiprocessing as mp
 
     bounds = np.linspace(0, episodes, workers + 1).astype(int)
     starts = [int(a) for a, b in itertools.pairwise(bounds) if b > a]
     jobs = [
-        (driver_path, int(b - a), seed + int(a), expert_share, scenario)
+        (driver_path, int(b - a), seed + int(a), expert_share, scenario, yield_path)
         for a, b in itertools.pairwise(bounds)
         if b > a
     ]
@@ -258,6 +273,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scenario", default="perpendicular", choices=("perpendicular", "parallel"))
     p.add_argument("--test-share", type=float, default=0.2)
     p.add_argument("--epochs", type=int, default=60)
+    p.add_argument(
+        "--yield-path",
+        default="plan",
+        choices=("plan", "arc", "plan_or_arc"),
+        help="whose path the labelling expert's guard checks (YieldConfig.path; the plan features stay the plan's)",
+    )
     p.add_argument("--workers", type=int, default=1, help="processes that drive (one thread each)")
     p.add_argument("--output", type=Path, default=None)
     p.add_argument("--frames-npz", type=Path, default=None, help="also save the standing frames' arrays here")
@@ -267,7 +288,9 @@ def main(argv: list[str] | None = None) -> int:
 
     torch.set_num_threads(1)
     t0 = time.time()
-    d = drive_parallel(args.driver, args.episodes, args.seed, args.expert_share, args.scenario, args.workers)
+    d = drive_parallel(
+        args.driver, args.episodes, args.seed, args.expert_share, args.scenario, args.workers, args.yield_path
+    )
     drive_s = time.time() - t0
     groups = yield_probe.standing_groups(d["action"], d["state"], d["episode"])
     frames = np.flatnonzero(groups[standing_info_probe.GO_GROUP] | groups[standing_info_probe.HOLD_GROUP])
@@ -281,6 +304,7 @@ def main(argv: list[str] | None = None) -> int:
     out: dict[str, Any] = {
         "driver": args.driver or "expert",
         "expert_share": args.expert_share if args.driver else 1.0,
+        "yield_path": args.yield_path,
         "episodes": args.episodes,
         "seed": args.seed,
         "scenario": args.scenario,

@@ -189,12 +189,24 @@ def test_expert_driver_takes_the_opening_margin() -> None:
 
 
 def test_driver_for_carries_every_driver_setting() -> None:
-    from parking_dataset.drivers import driver_for
+    from parking_dataset.drivers import driver_for, make_driver
 
     # The settings' margin reaches the expert (the recorder's workers and bench_recorder build the driver here).
     wide = driver_for(RecordSettings(expert_opening_margin=0.5))
     assert wide.config.parallel[0].opening_margin == 0.5
     assert driver_for(RecordSettings()).config.parallel[0].opening_margin is None
+    # The guard's path reaches the expert too; at its default it stays out of the settings (old fingerprints hold).
+    assert driver_for(RecordSettings(expert_yield_path="arc")).config.yielding.path == "arc"
+    assert driver_for(RecordSettings()).config.yielding.path == "plan"
+    assert "expert_yield_path" not in RecordSettings().to_dict()
+    arc = RecordSettings(expert_yield_path="arc")
+    assert (
+        RecordSettings.from_dict(arc.to_dict()) == arc and arc.fingerprint() != RecordSettings().fingerprint()
+    )
+    with pytest.raises(ValueError, match="expert_yield_path"):
+        RecordSettings(expert_yield_path="corridor")
+    with pytest.raises(ValueError, match="yield_path"):
+        make_driver("tests.some_module:factory", yield_path="arc")
 
 
 def test_manifest_refuses_other_settings(tmp_path) -> None:
@@ -281,3 +293,6 @@ def test_card_names_the_start_options() -> None:
     assert "busier than the world's default" not in text(RecordSettings(episodes=2))
     busy = text(RecordSettings(episodes=2, min_pedestrians=3, pedestrian_start_window_s=8.0))
     assert "pedestrians: 3-4 an episode, setting off within 8 s, 60% crossing" in busy
+    # The guard's path likewise.
+    assert "pedestrian guard" not in text(RecordSettings(episodes=2))
+    assert "pedestrian guard checks the `arc` path" in text(RecordSettings(episodes=2, expert_yield_path="arc"))
