@@ -30,6 +30,7 @@ def test_drive_records_plan_guard_and_proxies_and_chunks_join_in_order() -> None
     assert np.all(d["plan"][~followed] == 0.0) and np.all(d["proxy"][~followed, 0] == 0.0)
     # The label holds whenever the guard sees a hazard on the plan (the label's reason says yield).
     hazard = d["guard"][:, 0] == 1.0
+    assert hazard.any()
     assert np.all(d["action"][hazard, 0] <= -1.0)
     assert set(d["reason"][hazard]) <= {"yield", "shift"}
     assert np.array_equal(d["proxy"][:, 0], d["guard"][:, 0])  # the same test, computed twice
@@ -38,3 +39,12 @@ def test_drive_records_plan_guard_and_proxies_and_chunks_join_in_order() -> None
     for k in ("state", "action", "episode", "plan", "guard", "proxy"):
         assert np.array_equal(joined[k], d[k]), k
     assert joined["outcomes"] == d["outcomes"]
+
+
+def test_drive_with_the_arc_guard_holds_on_its_own_hazard() -> None:
+    d = probe.drive(None, 2, 61000, 0.3, "perpendicular", yield_path="arc")
+    hazard = d["guard"][:, 0] == 1.0  # the arc's hazard now, in the label's gear
+    assert hazard.any()
+    assert np.all(d["action"][hazard, 0] <= -1.0)
+    # ... while the plan's hazard (the first proxy) is computed whatever the guard checks
+    assert d["proxy"].shape[1] == len(probe.PROXY_NAMES)
