@@ -295,4 +295,6 @@ def test_card_names_the_start_options() -> None:
     assert "pedestrians: 3-4 an episode, setting off within 8 s, 60% crossing" in busy
     # The guard's path likewise.
     assert "pedestrian guard" not in text(RecordSettings(episodes=2))
-    assert "pedestrian guard checks the `arc` path" in text(RecordSettings(episodes=2, expert_yield_path="arc"))
+    assert "pedestrian guard checks the `arc` path" in text(
+        RecordSettings(episodes=2, expert_yield_path="arc")
+    )
