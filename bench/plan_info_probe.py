@@ -37,6 +37,8 @@ from typing import Any
 
 import numpy as np
 
+from gym_parking.expert.controller import YIELD_PATHS
+
 
 def _load(name: str) -> Any:
     spec = importlib.util.spec_from_file_location(name, Path(__file__).resolve().parent / f"{name}.py")
@@ -276,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--yield-path",
         default="plan",
-        choices=("plan", "arc", "plan_or_arc"),
+        choices=YIELD_PATHS,
         help="whose path the labelling expert's guard checks (YieldConfig.path; the plan features stay the plan's)",
     )
     p.add_argument("--workers", type=int, default=1, help="processes that drive (one thread each)")
@@ -329,18 +331,17 @@ def main(argv: list[str] | None = None) -> int:
     # Every standing frame after moving, then without the parked end (the plan driven to its end: the expert holds
     # in the slot until the env counts the park), where the guard's waits and the tracker's starts are left.
     subsets = {"all": np.ones(len(frames), bool), "without the parked end": reason != "finished"}
+    sets = {n: standing_info_probe.features(state, goal, peds, n) for n in standing_info_probe.FEATURE_SETS}
+    walkers_now = sets[standing_info_probe.FEATURE_SETS[1]]
+    sets[PLAN_FEATURE_SETS[0]] = np.concatenate([walkers_now, plan], axis=1)
+    sets[PLAN_FEATURE_SETS[1]] = np.concatenate([walkers_now, plan, guard], axis=1)
+
     p_go = d["p_go"][frames]
     for subset, keep in subsets.items():
         tr, te = keep & ~test, keep & test
         if len(np.unique(label[tr])) < 2 or len(np.unique(label[te])) < 2:
             print(f"{subset}: one class only, skipped")
             continue
-        walkers_now = standing_info_probe.features(state, goal, peds, standing_info_probe.FEATURE_SETS[1])
-        sets = {
-            n: standing_info_probe.features(state, goal, peds, n) for n in standing_info_probe.FEATURE_SETS
-        }
-        sets[PLAN_FEATURE_SETS[0]] = np.concatenate([walkers_now, plan], axis=1)
-        sets[PLAN_FEATURE_SETS[1]] = np.concatenate([walkers_now, plan, guard], axis=1)
         for name, x in sets.items():
             s_tr, s_te = standing_info_probe.fit_and_score(x[tr], label[tr], x[te], args.epochs, 0)
             row = {

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
+from gym_parking.expert.controller import YieldConfig
 from gym_parking.expert.expert import ExpertConfig, ParkingExpert, with_opening_margin
 
 DAGGER_MAX_REPLANS = 12
@@ -99,7 +100,7 @@ class DaggerDriver:
             ExpertConfig(),
             max_replans=DAGGER_MAX_REPLANS_MOVING if replan_while_moving else DAGGER_MAX_REPLANS,
             replan_while_moving=replan_while_moving,
-            yielding=replace(ExpertConfig().yielding, path=yield_path),
+            yielding=YieldConfig(path=yield_path),
         )
         if expert_opening_margin is not None:
             expert_config = with_opening_margin(expert_config, expert_opening_margin)

@@ -20,6 +20,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from gym_parking.expert.controller import YIELD_PATHS
 from gym_parking.layout import LANE_END_SIDES, START_SIDES, check_start_options
 
 from .settings import DEFAULT_REPO_ID, PAPER_EPISODES, SCENARIOS, QualityFilter, RecordSettings
@@ -192,7 +193,7 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument(
         "--expert-yield-path",
         default=RecordSettings.expert_yield_path,
-        choices=("plan", "arc", "plan_or_arc"),
+        choices=YIELD_PATHS,
         help="whose swept path the expert's pedestrian guard checks, driving or labelling: plan (its planned path; "
         "default), arc (the car's own arc at its wheel angle in the gear it asks for: waits that follow what a "
         "policy sees), or plan_or_arc",

@@ -7,7 +7,6 @@ build their own and so that the name can go into the dataset's metadata.
 from __future__ import annotations
 
 import importlib
-from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS
@@ -62,6 +61,7 @@ def make_driver(
         )
     if name == EXPERT:
         try:
+            from gym_parking.expert.controller import YieldConfig
             from gym_parking.expert.expert import ExpertConfig, ParkingExpert, with_opening_margin
         except ImportError as err:
             raise ExpertUnavailableError(
@@ -70,7 +70,7 @@ def make_driver(
             ) from err
         # The expert snaps its own control to the dataset's bins, so what it believes it commanded is what the env
         # executes (the recorder snaps again, which leaves a snapped value unchanged).
-        config = replace(ExpertConfig(), yielding=replace(ExpertConfig().yielding, path=yield_path))
+        config = ExpertConfig(yielding=YieldConfig(path=yield_path))
         if expert_opening_margin is not None:
             config = with_opening_margin(config, expert_opening_margin)
         return ParkingExpert(config, snap=DEFAULT_ACTION_BINS)
