@@ -23,6 +23,8 @@ PERCEPTIONS = ("cameras", "bev_gt")
 GOAL_FUSIONS = ("cross_attention", "concat")
 BACKBONES = ("compact", "efficientnet_b0", "efficientnet_b2", "efficientnet_b4")
 DECODINGS = ("greedy", "sample", "pedal_mass", "sample_standing")
+PEDESTRIAN_GUARDS = ("none", "arc")
+"""Values of ``ParkformerConfig.pedestrian_guard``: off, or the expert's arc test (:mod:`lerobot_parkformer.guard`)."""
 
 
 @PreTrainedConfig.register_subclass("parkformer")
@@ -160,6 +162,14 @@ class ParkformerConfig(PreTrainedConfig):
     greedy policy stands for good with a pull-away probability below one half, this one leaves with that
     probability each step, and it decodes a moving car exactly as greedy does; session 35, not the default)."""
     temperature: float = 1.0
+    pedestrian_guard: str = "none"
+    """A test-time rule on top of the network, not in the paper (session 38; :mod:`lerobot_parkformer.guard`):
+    "arc" runs the expert's pedestrian test on the car's own arc (its road-wheel angle, the gear the decoded action
+    asks for, 6 m, 4 s) on every selected action and replaces the pedal by a full brake where a walker is on the arc
+    and the car would move. Stateless. Needs the dataset's ``observation.state`` statistics to read the raw speed
+    and wheel angle (a checkpoint's saved preprocessor has them). "none" (the default): the network alone."""
+    pedestrian_guard_margin_m: float = 0.4
+    """Clearance the guard keeps between a predicted pedestrian disc and the car's outline, m (the expert's)."""
 
     # --- Losses -------------------------------------------------------------------------------------------
     hold_loss_weight: float = 1.0
@@ -254,6 +264,7 @@ class ParkformerConfig(PreTrainedConfig):
             ("goal_fusion", self.goal_fusion, GOAL_FUSIONS),
             ("backbone", self.backbone, BACKBONES),
             ("decoding", self.decoding, DECODINGS),
+            ("pedestrian_guard", self.pedestrian_guard, PEDESTRIAN_GUARDS),
         ):
             if value not in allowed:
                 raise ValueError(f"ParkformerConfig.{name} must be one of {allowed}, got {value!r}")
@@ -319,6 +330,10 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 "brake_onset_near_pedestrian selects onsets for brake_onset_loss_weight, which is off (1)"
             )
+        if self.pedestrian_guard != "none" and not self.use_pedestrians:
+            raise ValueError(f"pedestrian_guard={self.pedestrian_guard!r} needs use_pedestrians=True")
+        if self.pedestrian_guard_margin_m < 0:
+            raise ValueError(f"pedestrian_guard_margin_m must be >= 0, got {self.pedestrian_guard_margin_m}")
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:

@@ -30,6 +30,7 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from torch import Tensor, nn
 
 from gym_parking.action_bins import ActionBins
+from gym_parking.expert.controller import YieldConfig
 from gym_parking.features import (
     ACTION,
     GOAL_DIM,
@@ -46,6 +47,7 @@ from gym_parking.features import (
 from gym_parking.vehicle import VehicleParams
 
 from .configuration_parkformer import ParkformerConfig
+from .guard import guard_actions
 from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
 from .lss import (
     IMAGE_STRIDE,
@@ -630,9 +632,13 @@ class ParkformerPolicy(PreTrainedPolicy):
     @classmethod
     def from_pretrained(cls, pretrained_name_or_path: str | Path, **kwargs: Any) -> ParkformerPolicy:
         """LeRobot's loader, plus the raw state statistics from a local checkpoint's saved preprocessor when the
-        decoding reads raw speeds (``decoding="sample_standing"``) and no ``dataset_stats`` were passed."""
+        decoding or the guard reads raw speeds (``decoding="sample_standing"``, ``pedestrian_guard``) and no
+        ``dataset_stats`` were passed."""
         policy = super().from_pretrained(pretrained_name_or_path, **kwargs)
-        if policy._state_stats is None and policy.config.decoding == "sample_standing":
+        needs_raw_state = (
+            policy.config.decoding == "sample_standing" or policy.config.pedestrian_guard != "none"
+        )
+        if policy._state_stats is None and needs_raw_state:
             policy._state_stats = saved_state_stats(Path(pretrained_name_or_path))
         return policy
 
@@ -735,7 +741,28 @@ class ParkformerPolicy(PreTrainedPolicy):
                 memory, self.config.n_action_steps, kwargs.get("generator"), self._sample_first(batch)
             )
             self._action_queue.extend(actions.transpose(0, 1))
-        return self._action_queue.popleft()
+        action = self._action_queue.popleft()
+        if self.config.pedestrian_guard != "none":
+            # Checked on every step's observation, also for queued actions: the walkers move in between.
+            action = self.guard(batch, action)[0]
+        return action
+
+    def guard(self, batch: dict[str, Tensor], actions: Tensor) -> tuple[Tensor, Tensor]:
+        """``pedestrian_guard`` on selected controls (B, 3) -> (guarded controls (B, 3), held (B,) bool).
+
+        The batch's state is normalized; the guard reads the raw speed and wheel angle."""
+        needed_by = f"pedestrian_guard={self.config.pedestrian_guard!r}"
+        if OBS_PEDESTRIANS not in batch:
+            raise ValueError(f"{needed_by} needs '{OBS_PEDESTRIANS}' in the batch")
+        speed = self._raw_state_entry(batch, 0, needed_by)
+        wheel = self._raw_state_entry(batch, STEER_STATE_INDEX, needed_by)
+        return guard_actions(
+            actions,
+            batch[OBS_PEDESTRIANS],
+            speed,
+            wheel,
+            config=YieldConfig(margin=self.config.pedestrian_guard_margin_m),
+        )
 
     @torch.no_grad()
     def pedal_go_probability(self, batch: dict[str, Tensor]) -> Tensor:

@@ -400,6 +400,21 @@ def creep_times(
     return t_acc + np.maximum(d - d_acc, 0.0) / cap
 
 
+def arc_path(
+    rear: tuple[float, float, float],
+    speed: float,
+    wheel_angle: float,
+    reverse: bool,
+    wheelbase: float,
+    length: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The swept path ``YieldConfig.path="arc"`` checks: rear-axle poses (N + 1, 3) along the car's arc at road-wheel
+    angle ``wheel_angle`` (rad) in the gear ``reverse`` asks for, over ``length`` m, and the times (N + 1,) a car
+    at ``speed`` reaches them (:func:`creep_times`). Everything it reads is in a policy's state and output."""
+    poses = arc_poses(rear, -1 if reverse else 1, math.tan(wheel_angle) / wheelbase, length)
+    return poses, creep_times(speed, length)
+
+
 def pedestrians_world(
     obs_peds: np.ndarray, ego: tuple[float, float, float]
 ) -> list[tuple[np.ndarray, list[np.ndarray]]]:

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..env import ParkingEnv, slot_errors
 from ..vehicle import VehicleParams, gear_change_pending, wrap_angle
-from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig, arc_poses, creep_times
+from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig, arc_path
 from .geometry import ClearanceMap, centre_to_rear
 from .planner import OPENING_LENGTH, GoalSpec, Planner, PlannerConfig, PlanResult
 
@@ -393,9 +393,9 @@ class ParkingExpert:
         which = self.config.yielding.path
         if which == "plan":
             return self._swept(rear, speed)
-        look = self.config.yielding.lookahead
-        arc = arc_poses(rear, -1 if reverse else 1, math.tan(steer) / self.params.wheelbase, look)
-        arc_t = creep_times(speed, look)
+        arc, arc_t = arc_path(
+            rear, speed, steer, reverse, self.params.wheelbase, self.config.yielding.lookahead
+        )
         if which == "arc":
             return arc, arc_t
         swept, times = self._swept(rear, speed)

@@ -1,0 +1,99 @@
+"""A test-time pedestrian guard on the policy's controls: the expert's own arc test (session 38, not the paper).
+
+ParkFormer learns when to wait for a pedestrian from the expert's labels; the expert decides with a geometric test
+(:class:`gym_parking.expert.controller.PedestrianGuard`). With that test run on the car's own arc (the arc at the
+current road-wheel angle, in the gear the control asks for, ``YieldConfig.path="arc"``) the expert still parks
+without collisions (``docs/benchmark.md``, session 37), and everything the arc test reads is in the policy's inputs
+(speed, wheel angle, the pedestrian history) or in its output (the gear). ``pedestrian_guard="arc"`` runs the same
+test on every control the policy selects and replaces the pedal by a full brake where it finds a walker on the arc
+and the car would move.
+
+It is a rule on top of the network, which the paper does not have: a row beside ParkFormer, never ParkFormer
+itself. It is stateless (no hysteresis, unlike the expert's two clear steps), so the same observation and decoded
+action always give the same guarded action.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import Tensor
+
+from gym_parking.expert.controller import PedestrianGuard, YieldConfig, arc_path
+from gym_parking.expert.geometry import centre_to_rear
+from gym_parking.vehicle import VehicleParams
+
+FULL_BRAKE = -1.0
+"""The pedal the guard commands (the env's full brake, the lowest throttle_brake bin)."""
+
+
+def arc_hazards(
+    pedestrians: np.ndarray,
+    speed: np.ndarray,
+    wheel_angle: np.ndarray,
+    reverse: np.ndarray,
+    params: VehicleParams | None = None,
+    config: YieldConfig | None = None,
+) -> np.ndarray:
+    """Whether the expert's arc test finds a pedestrian on each car's arc -> (B,) bool.
+
+    Args:
+        pedestrians: (B, K, H, 7) the env's pedestrian history (``observation.pedestrians``), ego frame, metres.
+        speed: (B,) signed speed, m/s. wheel_angle: (B,) road-wheel angle, rad.
+        reverse: (B,) bool, the gear the control asks for.
+        params: the car (the env's default car when None). config: the test's horizon, lookahead and margin
+            (the expert's defaults when None).
+    """
+    params = params or VehicleParams()
+    guard = PedestrianGuard(params, config)
+    # The pedestrian history is in the frame of the ego centre, so the centre is the origin here.
+    centre = (0.0, 0.0, 0.0)
+    rear = centre_to_rear(*centre, params.rear_axle_offset)
+    out = np.zeros(len(speed), dtype=bool)
+    for b in range(len(speed)):
+        swept, times = arc_path(
+            rear,
+            float(speed[b]),
+            float(wheel_angle[b]),
+            bool(reverse[b]),
+            params.wheelbase,
+            guard.cfg.lookahead,
+        )
+        out[b] = guard.hazard(pedestrians[b], centre, swept, times)
+    return out
+
+
+def guard_actions(
+    actions: Tensor,
+    pedestrians: Tensor,
+    speed: Tensor,
+    wheel_angle: Tensor,
+    params: VehicleParams | None = None,
+    config: YieldConfig | None = None,
+) -> tuple[Tensor, Tensor]:
+    """Full brake where the arc test finds a pedestrian and the car would move.
+
+    Args:
+        actions: (B, 3) decoded controls in env units [throttle_brake, steer, reverse].
+        pedestrians: (B, K, H, 7) raw pedestrian history. speed, wheel_angle: (B,) raw state (m/s, rad).
+    Returns:
+        (guarded actions (B, 3), held (B,) bool: the rows whose pedal the guard replaced).
+    """
+    if actions.ndim != 2 or actions.shape[1] != 3:
+        raise ValueError(f"pedestrian guard: actions must be (B, 3), got {tuple(actions.shape)}")
+    params = params or VehicleParams()
+    reverse = actions[:, 2] > 0.5
+    hazard = arc_hazards(
+        pedestrians.detach().cpu().double().numpy(),
+        speed.detach().cpu().double().numpy(),
+        wheel_angle.detach().cpu().double().numpy(),
+        reverse.cpu().numpy(),
+        params,
+        config,
+    )
+    # The car would move: a pedal above full brake (coasting rolls on too), or it is still rolling.
+    would_move = (actions[:, 0] > FULL_BRAKE + 1e-6) | (speed.abs() >= params.standstill_speed)
+    held = torch.from_numpy(hazard).to(actions.device) & would_move
+    guarded = actions.clone()
+    guarded[held, 0] = FULL_BRAKE
+    return guarded, held

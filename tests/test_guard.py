@@ -1,0 +1,93 @@
+"""The test-time pedestrian guard (``pedestrian_guard="arc"``): the expert's arc test on the policy's controls."""
+
+import numpy as np
+import pytest
+import torch
+
+from gym_parking.features import MAX_PEDESTRIANS, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURES, PED_HISTORY
+from lerobot_parkformer import ParkformerConfig, ParkformerPolicy
+from lerobot_parkformer.guard import FULL_BRAKE, arc_hazards, guard_actions
+from lerobot_parkformer.testing import observation, synthetic_batch, tiny_config
+
+
+def _walker(x: float, y: float, vx: float = 0.0, vy: float = 0.0, batch: int = 1) -> np.ndarray:
+    """(batch, K, H, 7) ego-frame history: one walker at (x, y) moving at (vx, vy) for the whole history."""
+    peds = np.zeros((batch, MAX_PEDESTRIANS, PED_HISTORY, PED_FEATURES), dtype=np.float32)
+    t = np.arange(PED_HISTORY - 1, -1, -1) * 0.1  # seconds before now, oldest first
+    peds[:, 0, :, 0] = x - vx * t
+    peds[:, 0, :, 1] = y - vy * t
+    peds[:, 0, :, 2], peds[:, 0, :, 3] = vx, vy
+    peds[:, 0, :, 6] = 1.0
+    return peds
+
+
+def test_arc_test_sees_a_walker_on_the_arc_in_the_gear_asked_for():
+    ahead = _walker(4.0, 0.0, batch=2)
+    # Forward, the car's arc runs into the walker standing 4 m ahead; reversing, it backs away from it.
+    got = arc_hazards(ahead, np.zeros(2), np.zeros(2), np.array([False, True]))
+    np.testing.assert_array_equal(got, [True, False])
+    # A walker 4 m ahead and 3 m to the left (ego y is left) is passed by the straight arc and met on left lock;
+    # mirrored to the right, left lock turns away from it.
+    left, right = _walker(4.0, 3.0, batch=2), _walker(4.0, -3.0, batch=2)
+    lock = np.array([0.0, 0.6])
+    np.testing.assert_array_equal(arc_hazards(left, np.zeros(2), lock, np.zeros(2, bool)), [False, True])
+    np.testing.assert_array_equal(arc_hazards(right, np.zeros(2), lock, np.zeros(2, bool)), [False, False])
+    # Nobody present, or a walker far to the side: no hazard.
+    assert not arc_hazards(np.zeros_like(ahead[:1]), np.zeros(1), np.zeros(1), np.array([False]))[0]
+    assert not arc_hazards(_walker(0.0, 9.0), np.zeros(1), np.zeros(1), np.array([False]))[0]
+    # Walkers are predicted at their velocity: 3 m to the left of the arc, one walking into it is a hazard, one
+    # walking away is not.
+    towards, away = _walker(5.0, 3.0, vy=-1.0), _walker(5.0, 3.0, vy=1.0)
+    assert arc_hazards(towards, np.zeros(1), np.zeros(1), np.array([False]))[0]
+    assert not arc_hazards(away, np.zeros(1), np.zeros(1), np.array([False]))[0]
+
+
+def test_guard_brakes_only_where_a_walker_is_on_the_arc_and_the_car_would_move():
+    peds = torch.from_numpy(np.concatenate([_walker(4.0, 0.0, batch=3), _walker(0.0, 9.0, batch=1)]))
+    actions = torch.tensor(
+        [
+            [0.5, 0.2, 0.0],  # throttle towards the walker: held
+            [FULL_BRAKE, -0.3, 0.0],  # already a full brake at a standstill: unchanged
+            [0.5, 0.2, 1.0],  # throttle in reverse, away from it: unchanged
+            [0.5, 0.2, 0.0],  # nobody on the arc: unchanged
+        ]
+    )
+    speed, wheel = torch.zeros(4), torch.zeros(4)
+    guarded, held = guard_actions(actions, peds, speed, wheel)
+    assert held.tolist() == [True, False, False, False]
+    assert guarded[0].tolist() == pytest.approx([FULL_BRAKE, 0.2, 0.0])  # the steer and gear are kept
+    torch.testing.assert_close(guarded[1:], actions[1:])
+    # A car still rolling towards the walker is held even when the network coasts (pedal 0).
+    coast = torch.tensor([[0.0, 0.0, 0.0]])
+    guarded, held = guard_actions(coast, peds[:1], torch.tensor([1.0]), torch.zeros(1))
+    assert held.item() and guarded[0, 0].item() == FULL_BRAKE
+    with pytest.raises(ValueError, match=r"\(B, 3\)"):
+        guard_actions(actions[:, :2], peds, speed, wheel)
+
+
+def test_policy_guard_option_validates_and_holds_selected_actions():
+    with pytest.raises(ValueError, match="pedestrian_guard"):
+        ParkformerConfig(pedestrian_guard="wall")
+    with pytest.raises(ValueError, match="use_pedestrians"):
+        tiny_config(pedestrian_guard="arc", use_pedestrians=False)
+    torch.manual_seed(0)
+    policy = ParkformerPolicy(tiny_config(pedestrian_guard="arc")).eval()
+    obs = observation(synthetic_batch(6, seed=3))
+    obs[OBS_STATE][:, 0] = 0.0  # standing cars; the state statistics below make the batch's state raw
+    obs[OBS_STATE][:, 2] = 0.0
+    obs[OBS_PEDESTRIANS] = torch.from_numpy(_walker(4.0, 0.0, batch=6))
+    with pytest.raises(ValueError, match="pedestrian_guard"):  # the raw speed needs the state statistics
+        policy.select_action(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))
+    policy.reset()
+    chunk = policy.predict_action_chunk(obs)  # unguarded: what the network decodes
+    policy.reset()
+    action = policy.select_action(obs)
+    forward = chunk[:, 0, 2] < 0.5
+    assert (
+        forward.any() and (~forward).any() and (chunk[forward, 0, 0] > FULL_BRAKE).any()
+    )  # both cases occur
+    # Every forward row is held at a full brake; reverse rows drive away from the walker and keep the decoding.
+    assert (action[forward, 0] == FULL_BRAKE).all()
+    torch.testing.assert_close(action[~forward], chunk[~forward, 0])
+    torch.testing.assert_close(action[:, 1:], chunk[:, 0, 1:])
