@@ -23,8 +23,9 @@ PERCEPTIONS = ("cameras", "bev_gt")
 GOAL_FUSIONS = ("cross_attention", "concat")
 BACKBONES = ("compact", "efficientnet_b0", "efficientnet_b2", "efficientnet_b4")
 DECODINGS = ("greedy", "sample", "pedal_mass", "sample_standing")
-PEDESTRIAN_GUARDS = ("none", "arc")
-"""Values of ``ParkformerConfig.pedestrian_guard``: off, or the expert's arc test (:mod:`lerobot_parkformer.guard`)."""
+PEDESTRIAN_GUARDS = ("none", "arc", "arc_resume")
+"""Values of ``ParkformerConfig.pedestrian_guard``: off, the expert's arc test, or the arc test with a resume
+(:mod:`lerobot_parkformer.guard`)."""
 
 
 @PreTrainedConfig.register_subclass("parkformer")
@@ -166,10 +167,19 @@ class ParkformerConfig(PreTrainedConfig):
     """A test-time rule on top of the network, not in the paper (session 38; :mod:`lerobot_parkformer.guard`):
     "arc" runs the expert's pedestrian test on the car's own arc (its road-wheel angle, the gear the decoded action
     asks for, 6 m, 4 s) on every selected action and replaces the pedal by a full brake where a walker is on the arc
-    and the car would move. Stateless. Needs the dataset's ``observation.state`` statistics to read the raw speed
+    and the car would move; stateless. "arc_resume" also pulls a car it has held away again (see
+    ``pedestrian_guard_resume_speed``); it keeps one mark per batch row, cleared by ``reset()``. Both need the dataset's ``observation.state`` statistics to read the raw speed
     and wheel angle (a checkpoint's saved preprocessor has them). "none" (the default): the network alone."""
     pedestrian_guard_margin_m: float = 0.4
     """Clearance the guard keeps between a predicted pedestrian disc and the car's outline, m (the expert's)."""
+    pedestrian_guard_resume_speed: float = 0.3
+    """"arc_resume": a car the guard has held stays marked until it moves at this speed (m/s) without a hold; while
+    marked, standing, with the arc clear and a decoded pedal at or below zero, its next pedal is decoded from the
+    throttle bins only (the guard stopped it where the network would not have, and a standing network rarely pulls
+    away again: ``docs/benchmark.md``, session 38). Needs ``n_action_steps=1``."""
+    pedestrian_guard_goal_radius_m: float = 1.0
+    """"arc_resume" forces no pull-away while the slot centre is within this distance of the ego centre (m): a car
+    stopped in its slot is left to finish."""
 
     # --- Losses -------------------------------------------------------------------------------------------
     hold_loss_weight: float = 1.0
@@ -332,6 +342,15 @@ class ParkformerConfig(PreTrainedConfig):
             )
         if self.pedestrian_guard != "none" and not self.use_pedestrians:
             raise ValueError(f"pedestrian_guard={self.pedestrian_guard!r} needs use_pedestrians=True")
+        if self.pedestrian_guard == "arc_resume" and self.n_action_steps != 1:
+            raise ValueError(
+                f"pedestrian_guard='arc_resume' needs n_action_steps=1, got {self.n_action_steps}"
+            )
+        if self.pedestrian_guard_resume_speed <= 0 or self.pedestrian_guard_goal_radius_m < 0:
+            raise ValueError(
+                "pedestrian_guard_resume_speed must be > 0 and pedestrian_guard_goal_radius_m >= 0, got "
+                f"{self.pedestrian_guard_resume_speed} and {self.pedestrian_guard_goal_radius_m}"
+            )
         if self.pedestrian_guard_margin_m < 0:
             raise ValueError(f"pedestrian_guard_margin_m must be >= 0, got {self.pedestrian_guard_margin_m}")
         if self.yield_radius_m <= 0:

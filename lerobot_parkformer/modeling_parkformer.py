@@ -303,8 +303,14 @@ class ControlDecoder(nn.Module):
         generator: torch.Generator | None = None,
         go_ids: Tensor | None = None,
         sample_first: Tensor | None = None,
+        go_first: Tensor | None = None,
+        go_first_ids: Tensor | None = None,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
+
+        ``go_first`` (B,) bool with ``go_first_ids`` (vocab,) bool: rows whose first token (the next pedal) is the
+        arg-max among ``go_first_ids`` (the throttle bins: the pedestrian guard's resume); the later tokens of those
+        rows are decoded after it as usual.
 
         ``sample_first`` (B,) bool, greedy only: rows whose first token (the next pedal) is sampled from its
         softmax with ``temperature``; every other token of every row is the arg-max.
@@ -338,6 +344,9 @@ class ControlDecoder(nn.Module):
                     probs = torch.softmax(logits / temperature, dim=-1)
                     drawn = torch.multinomial(probs, 1, generator=generator)[:, 0]
                     tok = torch.where(sample_first.to(tok.device), drawn, tok)
+            if go_first is not None and s == 0 and go_first.any():
+                forced = logits.masked_fill(~go_first_ids, float("-inf")).argmax(dim=-1)
+                tok = torch.where(go_first.to(tok.device), forced, tok)
             out.append(tok)
         return torch.stack(out, dim=1)
 
@@ -511,10 +520,12 @@ class ParkformerModel(nn.Module):
         n_steps: int,
         generator: torch.Generator | None = None,
         sample_first: Tensor | None = None,
+        go_first: Tensor | None = None,
     ) -> Tensor:
         """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed.
 
         ``sample_first`` (B,) bool: rows whose first pedal is sampled (``decoding="sample_standing"``).
+        ``go_first`` (B,) bool: rows whose first pedal is the arg-max throttle bin (the guard's resume).
         """
         tok = self.tokenizer
         ids = self.decoder.generate(
@@ -527,6 +538,8 @@ class ParkformerModel(nn.Module):
             generator=generator,
             go_ids=self.go_ids if self.config.decoding == "pedal_mass" else None,
             sample_first=sample_first,
+            go_first=go_first,
+            go_first_ids=self.go_ids,
         )
         return tok.decode(ids)
 
@@ -667,6 +680,8 @@ class ParkformerPolicy(PreTrainedPolicy):
     def reset(self) -> None:
         """Clear the queue of predicted actions (call at the start of each episode)."""
         self._action_queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
+        # pedestrian_guard="arc_resume": (B,) bool, the rows whose car the guard has held and not yet seen moving.
+        self._guard_marked: Tensor | None = None
 
     # --- input validation --------------------------------------------------------------------------------
     def _check_batch(self, batch: dict[str, Tensor]) -> None:
@@ -734,6 +749,7 @@ class ParkformerPolicy(PreTrainedPolicy):
     def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
         """The next control (B, 3). Predicts every ``n_action_steps`` calls; only the needed steps are decoded."""
         self.eval()
+        memory = None
         if not self._action_queue:
             self._check_batch(batch)
             memory, _ = self.model.encode(batch)
@@ -744,7 +760,34 @@ class ParkformerPolicy(PreTrainedPolicy):
         action = self._action_queue.popleft()
         if self.config.pedestrian_guard != "none":
             # Checked on every step's observation, also for queued actions: the walkers move in between.
-            action = self.guard(batch, action)[0]
+            action, held = self.guard(batch, action)
+            if self.config.pedestrian_guard == "arc_resume":
+                # n_action_steps is 1 here (the config checks it), so memory is this step's.
+                action = self._guard_resume(batch, memory, action, held, kwargs.get("generator"))
+        return action
+
+    def _guard_resume(
+        self, batch: dict[str, Tensor], memory: Tensor, action: Tensor, held: Tensor, generator: Any
+    ) -> Tensor:
+        """``pedestrian_guard="arc_resume"``: pull a car the guard has stopped away again (B, 3) -> (B, 3)."""
+        cfg = self.config
+        speed = self._raw_state_entry(batch, 0, "pedestrian_guard='arc_resume'").abs()
+        marked = self._guard_marked
+        if marked is None or marked.shape != held.shape:
+            marked = torch.zeros_like(held)
+        goal_far = (
+            torch.linalg.vector_norm(batch[OBS_GOAL][:, :2].float(), dim=-1)
+            >= cfg.pedestrian_guard_goal_radius_m
+        )
+        resume = marked & ~held & (speed < cfg.standstill_speed) & (action[:, 0] <= 0.0) & goal_far
+        if resume.any():
+            forced = self.model.generate(memory, 1, generator, self._sample_first(batch), go_first=resume)[
+                :, 0
+            ]
+            forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
+            action = torch.where(resume[:, None], forced, action)
+            held = held | (resume & forced_held)
+        self._guard_marked = (marked | held) & ~(~held & (speed >= cfg.pedestrian_guard_resume_speed))
         return action
 
     def guard(self, batch: dict[str, Tensor], actions: Tensor) -> tuple[Tensor, Tensor]:

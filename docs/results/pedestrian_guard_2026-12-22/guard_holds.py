@@ -1,0 +1,96 @@
+"""Who holds the car in row gd's timeouts: the guard, or the network itself (session 38, one-off diagnostic).
+
+python docs/results/pedestrian_guard_2026-12-22/guard_holds.py CKPT A_TABLE B_TABLE --scenario perpendicular \
+    [--limit N] --json OUT
+re-runs, with the guarded checkpoint CKPT, the runs that A (the default) parks and B (gd) times out, and records
+per step whether the guard replaced the pedal, what the network decoded, the speed and the nearest walker's speed.
+The re-runs are checked against B's stored terminations (the same seeds give the same runs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import torch
+
+sys.path.insert(0, str(Path(__file__).parent))
+from paired import load, outcome  # noqa: E402
+
+from lerobot_parkformer.benchmark.protocol import make_runs  # noqa: E402
+from lerobot_parkformer.benchmark.runner import load_policy, run_policy  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("ckpt")
+    ap.add_argument("a")
+    ap.add_argument("b")
+    ap.add_argument("--scenario", default="perpendicular")
+    ap.add_argument("--limit", type=int, default=32)
+    ap.add_argument("--json", required=True)
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    a, b = load(args.a), load(args.b)
+    seeds = [s for s in a if outcome(a[s]) == "success" and outcome(b[s]) == "timeout"][: args.limit]
+    runs = [r for r in make_runs(args.scenario) if r.seed in seeds]
+    lp = load_policy(args.ckpt, args.scenario)
+    policy = lp.policy
+    log: list[dict] = []
+    original = policy.guard
+
+    def logging_guard(batch, actions):
+        guarded, held = original(batch, actions)
+        peds = batch["observation.pedestrians"][:, :, -1].float()
+        present = peds[..., 6] > 0.5
+        dist = torch.linalg.vector_norm(peds[..., :2], dim=-1).masked_fill(~present, float("inf"))
+        near = dist.argmin(dim=1)
+        vel = peds[torch.arange(len(near)), near, 2:4]
+        log.append(
+            {
+                "held": held.tolist(),
+                "net_pedal": actions[:, 0].tolist(),
+                "speed": policy._raw_state_entry(batch, 0, "log").tolist(),
+                "nearest_m": dist.min(dim=1).values.tolist(),
+                "nearest_speed": torch.linalg.vector_norm(vel, dim=-1).tolist(),
+            }
+        )
+        return guarded, held
+
+    policy.guard = logging_guard
+    records = run_policy(lp, runs, batch_size=len(runs))
+    out = []
+    for j, (run, rec) in enumerate(zip(runs, records, strict=True)):
+        assert rec.termination == b[run.seed]["termination"], (run.seed, rec.termination)
+        steps = [
+            {k: v[j] for k, v in entry.items()} for entry in log[: rec.steps]
+        ]  # the batch runs to the longest run; rows past their end are ignored
+        last = steps[-150:]  # the last 15 s
+        held = np.array([s["held"] for s in last])
+        net_brake = np.array([s["net_pedal"] <= -1 + 1e-6 for s in last])
+        out.append(
+            {
+                "seed": run.seed,
+                "slot": run.target_slot,
+                "pose": run.start_pose_index,
+                "last15_guard_held": float(held.mean()),
+                "last15_network_full_brake_unheld": float((net_brake & ~held).mean()),
+                "last15_network_go_held": float((~net_brake & held).mean()),
+                "last15_nearest_m_median": float(np.median([s["nearest_m"] for s in last])),
+                "last15_nearest_walker_speed_median": float(np.median([s["nearest_speed"] for s in last])),
+            }
+        )
+        print(json.dumps(out[-1]))
+    summary = {
+        k: float(np.mean([o[k] for o in out]))
+        for k in ("last15_guard_held", "last15_network_full_brake_unheld", "last15_network_go_held")
+    }
+    print("means over", len(out), "runs:", summary)
+    Path(args.json).write_text(json.dumps({"runs": out, "means": summary}, indent=2))
+
+
+if __name__ == "__main__":
+    main()
