@@ -91,3 +91,43 @@ def test_policy_guard_option_validates_and_holds_selected_actions():
     assert (action[forward, 0] == FULL_BRAKE).all()
     torch.testing.assert_close(action[~forward], chunk[~forward, 0])
     torch.testing.assert_close(action[:, 1:], chunk[:, 0, 1:])
+
+
+def test_arc_resume_pulls_a_car_the_guard_stopped_away_and_only_that_car():
+    with pytest.raises(ValueError, match="n_action_steps=1"):
+        tiny_config(pedestrian_guard="arc_resume", n_action_steps=2)
+    torch.manual_seed(0)
+    policy = ParkformerPolicy(tiny_config(pedestrian_guard="arc_resume")).eval()
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    tok = policy.model.tokenizer
+    with torch.no_grad():  # a network that always brakes: greedy decodes the full brake (-1, the lowest bin)
+        policy.model.decoder.head.bias[tok.offsets[0]] += 100.0
+    obs = observation(synthetic_batch(4, seed=3))
+    obs[OBS_STATE][:, 2] = 0.0
+    beside = torch.from_numpy(_walker(0.0, 1.3, batch=4))  # at the car's side: on the arc in either gear
+    nobody = torch.zeros_like(beside)
+    far, near = torch.tensor([6.0, 2.0, 0.0]), torch.tensor([0.5, 0.0, 0.0])
+    obs["observation.goal"] = torch.stack([far, near, far, far])
+
+    def step(speed: list[float], peds: torch.Tensor) -> torch.Tensor:
+        obs[OBS_STATE][:, 0] = torch.tensor(speed)
+        obs[OBS_PEDESTRIANS] = peds
+        return policy.select_action(obs)
+
+    policy.reset()
+    # Rows 0, 1, 3 roll towards a walker and are held (marked); row 2 rolls with nobody about.
+    first = step([1.0, 1.0, 1.0, 1.0], torch.stack([beside[0], beside[1], nobody[2], beside[3]]))
+    assert (first[:, 0] == FULL_BRAKE).all()
+    assert policy._guard_marked.tolist() == [True, True, False, True]
+    # Standing, the walker gone from rows 0-2: row 0 is pulled away from the throttle bins; row 1 stands inside
+    # 1 m of its slot centre and is left alone; row 2 was never held; row 3's walker is still there.
+    second = step([0.0, 0.0, 0.0, 0.0], torch.stack([nobody[0], nobody[1], nobody[2], beside[3]]))
+    assert second[0, 0] > 0.0
+    assert second[1:, 0].tolist() == [FULL_BRAKE] * 3
+    assert policy._guard_marked.tolist() == [True, True, False, True]
+    # Once row 0 moves at the resume speed its mark clears and the network drives it again (it brakes).
+    third = step([0.5, 0.0, 0.0, 0.0], nobody)
+    assert policy._guard_marked.tolist() == [False, True, False, True]
+    assert third[0, 0] == FULL_BRAKE
+    policy.reset()
+    assert policy._guard_marked is None
