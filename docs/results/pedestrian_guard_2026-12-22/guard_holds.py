@@ -4,7 +4,9 @@ python docs/results/pedestrian_guard_2026-12-22/guard_holds.py CKPT A_TABLE B_TA
     [--limit N] --json OUT
 re-runs, with the guarded checkpoint CKPT, the runs that A (the default) parks and B (gd) times out, and records
 per step whether the guard replaced the pedal, what the network decoded, the speed and the nearest walker's speed.
-The re-runs are checked against B's stored terminations (the same seeds give the same runs).
+The re-runs are checked against B's stored terminations (the same seeds give the same runs). With
+``pedestrian_guard="arc_resume"`` (row gr) it also records, per step, whether the car was marked by an earlier hold
+and whether the resume forced a pull-away (and whether the guard then held that forced action).
 """
 
 from __future__ import annotations
@@ -41,9 +43,31 @@ def main() -> None:
     policy = lp.policy
     log: list[dict] = []
     original = policy.guard
+    original_resume = policy._guard_resume
+    in_resume = [False]
+
+    def logging_resume(batch, memory, action, held, generator):
+        marked = policy._guard_marked
+        marked = torch.zeros_like(held) if marked is None or marked.shape != held.shape else marked.clone()
+        in_resume[0] = True
+        out = original_resume(batch, memory, action, held, generator)
+        in_resume[0] = False
+        # The resume's own condition (modeling_parkformer.ParkformerPolicy._guard_resume), restated to log it.
+        cfg = policy.config
+        speed = policy._raw_state_entry(batch, 0, "log").abs()
+        goal_far = torch.linalg.vector_norm(batch["observation.goal"][:, :2].float(), dim=-1) >= (
+            cfg.pedestrian_guard_goal_radius_m
+        )
+        forced = marked & ~held & (speed < cfg.standstill_speed) & (action[:, 0] <= 0.0) & goal_far
+        log[-1]["marked"] = marked.tolist()
+        log[-1]["resumed"] = forced.tolist()
+        log[-1]["out_pedal"] = out[:, 0].tolist()
+        return out
 
     def logging_guard(batch, actions):
         guarded, held = original(batch, actions)
+        if in_resume[0]:
+            return guarded, held
         peds = batch["observation.pedestrians"][:, :, -1].float()
         present = peds[..., 6] > 0.5
         dist = torch.linalg.vector_norm(peds[..., :2], dim=-1).masked_fill(~present, float("inf"))
@@ -61,6 +85,7 @@ def main() -> None:
         return guarded, held
 
     policy.guard = logging_guard
+    policy._guard_resume = logging_resume
     records = run_policy(lp, runs, batch_size=len(runs))
     out = []
     for j, (run, rec) in enumerate(zip(runs, records, strict=True)):
@@ -71,6 +96,8 @@ def main() -> None:
         last = steps[-150:]  # the last 15 s
         held = np.array([s["held"] for s in last])
         net_brake = np.array([s["net_pedal"] <= -1 + 1e-6 for s in last])
+        marked = np.array([s.get("marked", False) for s in last])
+        resumed = np.array([s.get("resumed", False) for s in last])
         out.append(
             {
                 "seed": run.seed,
@@ -79,6 +106,13 @@ def main() -> None:
                 "last15_guard_held": float(held.mean()),
                 "last15_network_full_brake_unheld": float((net_brake & ~held).mean()),
                 "last15_network_go_held": float((~net_brake & held).mean()),
+                "run_guard_held_steps": int(sum(bool(s["held"]) for s in steps)),
+                "run_resume_forced_steps": int(sum(bool(s.get("resumed", False)) for s in steps)),
+                "run_last_hold_step": max((i for i, s in enumerate(steps) if s["held"]), default=-1),
+                "run_steps": len(steps),
+                "last15_marked": float(marked.mean()),
+                "last15_resume_forced": float(resumed.mean()),
+                "last15_network_full_brake_unheld_unmarked": float((net_brake & ~held & ~marked).mean()),
                 "last15_nearest_m_median": float(np.median([s["nearest_m"] for s in last])),
                 "last15_nearest_walker_speed_median": float(np.median([s["nearest_speed"] for s in last])),
             }
@@ -86,7 +120,14 @@ def main() -> None:
         print(json.dumps(out[-1]))
     summary = {
         k: float(np.mean([o[k] for o in out]))
-        for k in ("last15_guard_held", "last15_network_full_brake_unheld", "last15_network_go_held")
+        for k in (
+            "last15_guard_held",
+            "last15_network_full_brake_unheld",
+            "last15_network_go_held",
+            "last15_marked",
+            "last15_resume_forced",
+            "last15_network_full_brake_unheld_unmarked",
+        )
     }
     print("means over", len(out), "runs:", summary)
     Path(args.json).write_text(json.dumps({"runs": out, "means": summary}, indent=2))
