@@ -180,6 +180,10 @@ class ParkformerConfig(PreTrainedConfig):
     pedestrian_guard_goal_radius_m: float = 1.0
     """"arc_resume" forces no pull-away while the slot centre is within this distance of the ego centre (m): a car
     stopped in its slot is left to finish."""
+    pedestrian_guard_unstall_steps: int = 0
+    """"arc_resume" only, exploratory (session 39): with N > 0, a car that has stood for N consecutive steps also
+    gets the resume's forced pull-away (arc clear, decoded pedal at or below zero, outside the goal radius), whether
+    or not the guard has held it: a stall breaker for the network's own standing stalls. 0 (the default): off."""
 
     # --- Losses -------------------------------------------------------------------------------------------
     hold_loss_weight: float = 1.0
@@ -350,6 +354,15 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 "pedestrian_guard_resume_speed must be > 0 and pedestrian_guard_goal_radius_m >= 0, got "
                 f"{self.pedestrian_guard_resume_speed} and {self.pedestrian_guard_goal_radius_m}"
+            )
+        if self.pedestrian_guard_unstall_steps < 0:
+            raise ValueError(
+                f"pedestrian_guard_unstall_steps must be >= 0, got {self.pedestrian_guard_unstall_steps}"
+            )
+        if self.pedestrian_guard_unstall_steps > 0 and self.pedestrian_guard != "arc_resume":
+            raise ValueError(
+                "pedestrian_guard_unstall_steps > 0 forces pull-aways through the resume of "
+                f"pedestrian_guard='arc_resume', got pedestrian_guard={self.pedestrian_guard!r}"
             )
         if self.pedestrian_guard_margin_m < 0:
             raise ValueError(f"pedestrian_guard_margin_m must be >= 0, got {self.pedestrian_guard_margin_m}")

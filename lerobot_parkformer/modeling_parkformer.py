@@ -682,6 +682,8 @@ class ParkformerPolicy(PreTrainedPolicy):
         self._action_queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
         # pedestrian_guard="arc_resume": (B,) bool, the rows whose car the guard has held and not yet seen moving.
         self._guard_marked: Tensor | None = None
+        # pedestrian_guard_unstall_steps > 0: (B,) long, consecutive steps each row's car has stood.
+        self._standing_steps: Tensor | None = None
 
     # --- input validation --------------------------------------------------------------------------------
     def _check_batch(self, batch: dict[str, Tensor]) -> None:
@@ -769,7 +771,9 @@ class ParkformerPolicy(PreTrainedPolicy):
     def _guard_resume(
         self, batch: dict[str, Tensor], memory: Tensor, action: Tensor, held: Tensor, generator: Any
     ) -> Tensor:
-        """``pedestrian_guard="arc_resume"``: pull a car the guard has stopped away again (B, 3) -> (B, 3)."""
+        """``pedestrian_guard="arc_resume"``: pull a car the guard has stopped away again (B, 3) -> (B, 3).
+
+        With ``pedestrian_guard_unstall_steps`` > 0, also a car that has stood that many steps in a row."""
         cfg = self.config
         speed = self._raw_state_entry(batch, 0, "pedestrian_guard='arc_resume'").abs()
         marked = self._guard_marked
@@ -779,7 +783,17 @@ class ParkformerPolicy(PreTrainedPolicy):
             torch.linalg.vector_norm(batch[OBS_GOAL][:, :2].float(), dim=-1)
             >= cfg.pedestrian_guard_goal_radius_m
         )
-        resume = marked & ~held & (speed < cfg.standstill_speed) & (action[:, 0] <= 0.0) & goal_far
+        standing = speed < cfg.standstill_speed
+        candidates = marked
+        if cfg.pedestrian_guard_unstall_steps > 0:
+            count = self._standing_steps
+            if count is None or count.shape != held.shape:
+                count = torch.zeros(held.shape, dtype=torch.long, device=held.device)
+            # Counted with this step: with N = 10 a car is resumed on its 10th standing step in a row.
+            count = torch.where(standing, count + 1, torch.zeros_like(count))
+            self._standing_steps = count
+            candidates = marked | (count >= cfg.pedestrian_guard_unstall_steps)
+        resume = candidates & ~held & standing & (action[:, 0] <= 0.0) & goal_far
         if resume.any():
             forced = self.model.generate(memory, 1, generator, self._sample_first(batch), go_first=resume)[
                 :, 0

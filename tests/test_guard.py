@@ -131,3 +131,40 @@ def test_arc_resume_pulls_a_car_the_guard_stopped_away_and_only_that_car():
     assert third[0, 0] == FULL_BRAKE
     policy.reset()
     assert policy._guard_marked is None
+
+
+def test_unstall_pulls_away_a_car_that_stood_n_steps_without_a_hold():
+    with pytest.raises(ValueError, match="arc_resume"):
+        tiny_config(pedestrian_guard="arc", pedestrian_guard_unstall_steps=3)
+    with pytest.raises(ValueError, match="unstall_steps must be >= 0"):
+        tiny_config(pedestrian_guard="arc_resume", pedestrian_guard_unstall_steps=-1)
+    torch.manual_seed(0)
+    policy = ParkformerPolicy(
+        tiny_config(pedestrian_guard="arc_resume", pedestrian_guard_unstall_steps=3)
+    ).eval()
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    tok = policy.model.tokenizer
+    with torch.no_grad():  # a network that always brakes: it stands for good unless something pulls it away
+        policy.model.decoder.head.bias[tok.offsets[0]] += 100.0
+    obs = observation(synthetic_batch(3, seed=3))
+    obs[OBS_STATE][:, 2] = 0.0
+    far, near = torch.tensor([6.0, 2.0, 0.0]), torch.tensor([0.5, 0.0, 0.0])
+    obs["observation.goal"] = torch.stack([far, near, far])
+    beside = torch.from_numpy(_walker(0.0, 1.3, batch=3))
+    nobody = torch.zeros_like(beside)
+    # Row 0 stands with nobody about; row 1 stands in its slot; row 2 stands with a walker at its side.
+    obs[OBS_PEDESTRIANS] = torch.stack([nobody[0], nobody[1], beside[2]])
+    obs[OBS_STATE][:, 0] = 0.0
+    policy.reset()
+    pedals = [policy.select_action(obs)[:, 0].tolist() for _ in range(4)]
+    # Steps 1-2: everyone brakes, as the network decodes. Step 3 (the third standing step): row 0 is pulled away;
+    # row 1 is inside the goal radius; row 2's walker keeps its arc blocked (the forced action is held again).
+    assert pedals[0] == pedals[1] == [FULL_BRAKE] * 3
+    assert pedals[2][0] > 0.0 and pedals[2][1:] == [FULL_BRAKE] * 2
+    assert pedals[3][0] > 0.0  # still standing: pulled again
+    assert policy._standing_steps.tolist() == [4, 4, 4]
+    obs[OBS_STATE][0, 0] = 0.5  # row 0 moves: its count starts again and the network drives it (it brakes)
+    assert policy.select_action(obs)[0, 0] == FULL_BRAKE
+    assert policy._standing_steps.tolist() == [0, 5, 5]
+    policy.reset()
+    assert policy._standing_steps is None
