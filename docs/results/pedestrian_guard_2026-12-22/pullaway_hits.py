@@ -1,0 +1,99 @@
+"""Do the guard's forced pull-aways end in the collisions it adds? (session 41, one-off diagnostic.)
+
+python docs/results/pedestrian_guard_2026-12-22/pullaway_hits.py CKPT A_TABLE B_TABLE --scenario perpendicular \
+    [--limit N] --json OUT
+re-runs, with the guarded checkpoint CKPT (row B, ``pedestrian_guard="arc_resume"``), the runs that A (the same
+network unguarded) does not end in a collision and B ends in one with a parked car or an obstacle, and records
+per step which cars the resume forced to pull away (a first pedal decoded from the throttle bins). Per run it
+reports how many steps were forced and how many steps before the collision the last one was. The re-runs are
+checked against B's stored terminations (the same seeds give the same runs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import torch
+
+sys.path.insert(0, str(Path(__file__).parent))
+from paired import hit_kind, load, outcome  # noqa: E402
+
+from lerobot_parkformer.benchmark.protocol import make_runs  # noqa: E402
+from lerobot_parkformer.benchmark.runner import load_policy, run_policy  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("ckpt")
+    ap.add_argument("a")
+    ap.add_argument("b")
+    ap.add_argument("--scenario", default="perpendicular")
+    ap.add_argument("--limit", type=int, default=32)
+    ap.add_argument("--json", required=True)
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    a, b = load(args.a), load(args.b)
+    seeds = [s for s in a if outcome(a[s]) != "collision" and hit_kind(b[s]) == "obstacle"][: args.limit]
+    runs = [r for r in make_runs(args.scenario) if r.seed in seeds]
+    lp = load_policy(args.ckpt, args.scenario)
+    policy = lp.policy
+    if policy.config.pedestrian_guard != "arc_resume":
+        raise SystemExit(
+            f"{args.ckpt}: pedestrian_guard is {policy.config.pedestrian_guard!r}, not 'arc_resume'"
+        )
+    forced_log: list[list[bool]] = []  # one entry per policy step: which rows the resume forced
+    original_resume = policy._guard_resume
+    original_generate = policy.model.generate
+
+    def logging_generate(*gen_args, **gen_kwargs):
+        go_first = gen_kwargs.get("go_first")
+        if go_first is not None:
+            forced_log[-1] = go_first.tolist()
+        return original_generate(*gen_args, **gen_kwargs)
+
+    def logging_resume(batch, memory, action, held, generator):
+        forced_log.append([False] * len(held))
+        return original_resume(batch, memory, action, held, generator)
+
+    policy.model.generate = logging_generate
+    policy._guard_resume = logging_resume
+    records = run_policy(lp, runs, batch_size=len(runs))
+    out = []
+    for j, (run, rec) in enumerate(zip(runs, records, strict=True)):
+        assert rec.termination == b[run.seed]["termination"], (run.seed, rec.termination)
+        forced = np.array([step[j] for step in forced_log[: rec.steps]], dtype=bool)
+        steps_forced = np.flatnonzero(forced)
+        out.append(
+            {
+                "seed": run.seed,
+                "slot": run.target_slot,
+                "pose": run.start_pose_index,
+                "a_outcome": outcome(a[run.seed]),
+                "collided_with": b[run.seed]["collided_with"],
+                "steps": rec.steps,
+                "forced_steps": int(forced.sum()),
+                "steps_from_last_forced_to_end": int(rec.steps - 1 - steps_forced[-1])
+                if len(steps_forced)
+                else None,
+            }
+        )
+        print(json.dumps(out[-1]))
+    gaps = [o["steps_from_last_forced_to_end"] for o in out]
+    summary = {
+        "runs": len(out),
+        "with_a_forced_pull_away": sum(g is not None for g in gaps),
+        "last_forced_within_3s_of_the_hit": sum(g is not None and g <= 30 for g in gaps),
+        "median_steps_from_last_forced_to_hit": float(np.median([g for g in gaps if g is not None]))
+        if any(g is not None for g in gaps)
+        else None,
+    }
+    print(summary)
+    Path(args.json).write_text(json.dumps({"runs": out, "summary": summary}, indent=2))
+
+
+if __name__ == "__main__":
+    main()
