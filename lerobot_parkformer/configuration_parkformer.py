@@ -184,6 +184,15 @@ class ParkformerConfig(PreTrainedConfig):
     """"arc_resume" only, exploratory (session 39): with N > 0, a car that has stood for N consecutive steps also
     gets the resume's forced pull-away (arc clear, decoded pedal at or below zero, outside the goal radius), whether
     or not the guard has held it: a stall breaker for the network's own standing stalls. 0 (the default): off."""
+    pedestrian_guard_pullaway_check_m: float = 0.0
+    """"arc_resume" only, exploratory (session 41): with L > 0 a forced pull-away (from a hold or the stall breaker)
+    is given only where the car's outline, inflated by ``pedestrian_guard_pullaway_margin_m`` and swept L m along
+    the pulled action's arc (the current road-wheel angle, the pulled gear) past where the car stands, covers no
+    vehicle or obstacle cell of ``observation.bev``; elsewhere the network's own action stands. The walker test
+    alone let the breaker drive stalled cars into parked neighbours (``docs/benchmark.md``, session 41). Needs
+    ``perception="bev_gt"``, whose input raster it reads. 0 (the default): off."""
+    pedestrian_guard_pullaway_margin_m: float = 0.1
+    """Clearance, m, the pull-away check keeps between the swept outline and the BEV's occupied cell centres."""
 
     # --- Losses -------------------------------------------------------------------------------------------
     hold_loss_weight: float = 1.0
@@ -366,6 +375,22 @@ class ParkformerConfig(PreTrainedConfig):
             )
         if self.pedestrian_guard_margin_m < 0:
             raise ValueError(f"pedestrian_guard_margin_m must be >= 0, got {self.pedestrian_guard_margin_m}")
+        check, margin = self.pedestrian_guard_pullaway_check_m, self.pedestrian_guard_pullaway_margin_m
+        if not (math.isfinite(check) and check >= 0 and math.isfinite(margin) and margin >= 0):
+            raise ValueError(
+                "pedestrian_guard_pullaway_check_m and pedestrian_guard_pullaway_margin_m must be finite and >= 0, "
+                f"got {check} and {margin}"
+            )
+        if check > 0 and self.pedestrian_guard != "arc_resume":
+            raise ValueError(
+                "pedestrian_guard_pullaway_check_m > 0 checks the pull-aways of pedestrian_guard='arc_resume', got "
+                f"pedestrian_guard={self.pedestrian_guard!r}"
+            )
+        if check > 0 and self.perception != "bev_gt":
+            raise ValueError(
+                "pedestrian_guard_pullaway_check_m > 0 reads the GT BEV raster ('observation.bev'), the input of "
+                f"perception='bev_gt', got perception={self.perception!r}"
+            )
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")
         if self.temperature <= 0:

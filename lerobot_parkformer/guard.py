@@ -19,7 +19,7 @@ import numpy as np
 import torch
 from torch import Tensor
 
-from gym_parking.expert.controller import PedestrianGuard, YieldConfig, arc_path
+from gym_parking.expert.controller import PedestrianGuard, YieldConfig, arc_path, arc_poses
 from gym_parking.expert.geometry import centre_to_rear
 from gym_parking.vehicle import VehicleParams
 
@@ -97,3 +97,60 @@ def guard_actions(
     guarded = actions.clone()
     guarded[held, 0] = FULL_BRAKE
     return guarded, held
+
+
+def arc_blocked(
+    occupied: np.ndarray,
+    cell_x: np.ndarray,
+    cell_y: np.ndarray,
+    wheel_angle: np.ndarray,
+    reverse: np.ndarray,
+    length: float,
+    margin: float,
+    params: VehicleParams | None = None,
+    step: float = 0.25,
+) -> np.ndarray:
+    """Whether each car's outline, swept along its arc past where it stands, covers an occupied BEV cell -> (B,) bool.
+
+    The check ``pedestrian_guard_pullaway_check_m`` puts on a forced pull-away (session 41): the resume drives the
+    car with the network's throttle, and the walker test alone lets it drive into a parked neighbour.
+
+    Args:
+        occupied: (B, rows, cols) bool, the cells to keep clear of (the BEV's vehicle and obstacle channels), in the
+            ego-centre frame of ``cell_x`` (rows,) / ``cell_y`` (cols,), the cells' centres in metres.
+        wheel_angle: (B,) road-wheel angle, rad. reverse: (B,) bool, the gear of the pulled action.
+        length: metres of arc checked, past the pose the car stands at (which is not checked: a car parked close
+            to a neighbour may still pull away from it). margin: how far, m, the outline is inflated.
+        params: the car (the env's default car when None). step: spacing of the checked poses along the arc, m.
+    """
+    if occupied.ndim != 3 or occupied.shape[1:] != (len(cell_x), len(cell_y)):
+        raise ValueError(
+            f"arc_blocked: occupied must be (B, {len(cell_x)}, {len(cell_y)}), got {tuple(occupied.shape)}"
+        )
+    params = params or VehicleParams()
+    rear_x = -(params.length / 2.0 - params.rear_axle_offset)  # the body's rear edge in the rear-axle frame
+    front_x = rear_x + params.length
+    half_w = params.width / 2.0 + margin
+    rear = centre_to_rear(0.0, 0.0, 0.0, params.rear_axle_offset)
+    # Only cells a swept outline can reach: the rear axle moves at most `length` from where it stands, and the
+    # inflated outline reaches at most its far corner's distance from the rear axle.
+    reach = abs(rear[0]) + length + np.hypot(max(abs(rear_x), front_x) + margin, half_w)
+    out = np.zeros(len(wheel_angle), dtype=bool)
+    for b in range(len(wheel_angle)):
+        rows, cols = np.nonzero(occupied[b])
+        pts = np.stack([cell_x[rows], cell_y[cols]], axis=-1)
+        pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= reach]
+        if len(pts) == 0:
+            continue
+        curvature = np.tan(float(wheel_angle[b])) / params.wheelbase
+        poses = arc_poses(rear, -1 if reverse[b] else 1, curvature, length, step)[
+            1:
+        ]  # (N, 3) rear-axle poses
+        # The cells in each pose's rear-axle frame (N, P, 2).
+        dx = pts[None, :, 0] - poses[:, None, 0]
+        dy = pts[None, :, 1] - poses[:, None, 1]
+        c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        inside = (lx >= rear_x - margin) & (lx <= front_x + margin) & (np.abs(ly) <= half_w)
+        out[b] = bool(inside.any())
+    return out

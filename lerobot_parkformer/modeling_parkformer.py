@@ -44,10 +44,11 @@ from gym_parking.features import (
     PED_FEATURES,
     STATE_NAMES,
 )
+from gym_parking.rig import BEV_CLASSES
 from gym_parking.vehicle import VehicleParams
 
 from .configuration_parkformer import ParkformerConfig
-from .guard import guard_actions
+from .guard import arc_blocked, guard_actions
 from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
 from .lss import (
     IMAGE_STRIDE,
@@ -799,10 +800,36 @@ class ParkformerPolicy(PreTrainedPolicy):
                 :, 0
             ]
             forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
+            if cfg.pedestrian_guard_pullaway_check_m > 0:
+                resume = resume & ~self._pullaway_blocked(batch, forced, resume)
             action = torch.where(resume[:, None], forced, action)
             held = held | (resume & forced_held)
         self._guard_marked = (marked | held) & ~(~held & (speed >= cfg.pedestrian_guard_resume_speed))
         return action
+
+    def _pullaway_blocked(self, batch: dict[str, Tensor], forced: Tensor, rows: Tensor) -> Tensor:
+        """``pedestrian_guard_pullaway_check_m``: (B,) bool, the ``rows`` whose forced action (B, 3) would sweep the
+        car into a parked car or an obstacle of the batch's GT BEV raster (:func:`~lerobot_parkformer.guard.arc_blocked`)."""
+        cfg = self.config
+        blocked = torch.zeros_like(rows)
+        idx = torch.nonzero(rows).flatten()
+        if len(idx) == 0:
+            return blocked
+        raster = self.model.resample_bev(batch[OBS_BEV][idx])  # (n, 5, rows, cols) {0, 1}
+        occupied = raster[:, [BEV_CLASSES.index("vehicle"), BEV_CLASSES.index("obstacle")]].amax(dim=1) > 0.5
+        wheel = self._raw_state_entry(batch, STEER_STATE_INDEX, "pedestrian_guard_pullaway_check_m")[idx]
+        cell_x, cell_y = cfg.bev_spec.cell_centres()
+        hit = arc_blocked(
+            occupied.cpu().numpy(),
+            cell_x,
+            cell_y,
+            wheel.detach().cpu().double().numpy(),
+            (forced[idx, 2] > 0.5).cpu().numpy(),
+            cfg.pedestrian_guard_pullaway_check_m,
+            cfg.pedestrian_guard_pullaway_margin_m,
+        )
+        blocked[idx] = torch.from_numpy(hit).to(rows.device)
+        return blocked
 
     def guard(self, batch: dict[str, Tensor], actions: Tensor) -> tuple[Tensor, Tensor]:
         """``pedestrian_guard`` on selected controls (B, 3) -> (guarded controls (B, 3), held (B,) bool).

@@ -5,8 +5,9 @@ import pytest
 import torch
 
 from gym_parking.features import MAX_PEDESTRIANS, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURES, PED_HISTORY
+from gym_parking.vehicle import VehicleParams
 from lerobot_parkformer import ParkformerConfig, ParkformerPolicy
-from lerobot_parkformer.guard import FULL_BRAKE, arc_hazards, guard_actions
+from lerobot_parkformer.guard import FULL_BRAKE, arc_blocked, arc_hazards, guard_actions
 from lerobot_parkformer.testing import observation, synthetic_batch, tiny_config
 
 
@@ -168,3 +169,93 @@ def test_unstall_pulls_away_a_car_that_stood_n_steps_without_a_hold():
     assert policy._standing_steps.tolist() == [0, 5, 5]
     policy.reset()
     assert policy._standing_steps is None
+
+
+def _boxes_raster(spec, boxes: list[tuple[float, float, float, float]], batch: int = 1) -> np.ndarray:
+    """(batch, rows, cols) bool: cells whose centre lies in an axis-aligned ego-frame box (x0, x1, y0, y1)."""
+    xs, ys = spec.cell_centres()
+    grid = np.zeros((len(xs), len(ys)), dtype=bool)
+    for x0, x1, y0, y1 in boxes:
+        grid |= ((xs >= x0) & (xs <= x1))[:, None] & ((ys >= y0) & (ys <= y1))[None, :]
+    return np.repeat(grid[None], batch, axis=0)
+
+
+def test_pullaway_check_finds_a_parked_car_on_the_swept_arc_only():
+    from gym_parking.features import BEV_GT_SPEC
+
+    spec, car = BEV_GT_SPEC, VehicleParams()
+    xs, ys = spec.cell_centres()
+    front = car.length / 2.0
+    # A parked car whose rear is 1.0 m past the front bumper, straight ahead.
+    ahead = _boxes_raster(spec, [(front + 1.0, front + 5.0, -1.0, 1.0)], batch=2)
+    got = arc_blocked(ahead, xs, ys, np.zeros(2), np.array([False, True]), 1.5, 0.1)
+    np.testing.assert_array_equal(got, [True, False])  # forward sweeps into it, reverse backs away
+    # 1.5 m of arc does not reach a car 2.0 m ahead; 2.5 m does.
+    farther = _boxes_raster(spec, [(front + 2.0, front + 6.0, -1.0, 1.0)])
+    assert not arc_blocked(farther, xs, ys, np.zeros(1), np.array([False]), 1.5, 0.1)[0]
+    assert arc_blocked(farther, xs, ys, np.zeros(1), np.array([False]), 2.5, 0.1)[0]
+    # A neighbour 0.6 m beside the car, as in a lot slot: a straight pull-away passes it, full left lock
+    # (ego y is left) swings the front into one on the left, and turns away from one on the right.
+    side = car.width / 2.0 + 0.6
+    left = _boxes_raster(spec, [(-2.0, 2.5, side, side + 1.8)])
+    right = _boxes_raster(spec, [(-2.0, 2.5, -side - 1.8, -side)])
+    lock = np.array([car.max_steer])
+    assert not arc_blocked(left, xs, ys, np.zeros(1), np.array([False]), 1.5, 0.1)[0]
+    assert arc_blocked(left, xs, ys, lock, np.array([False]), 1.5, 0.1)[0]
+    assert not arc_blocked(right, xs, ys, lock, np.array([False]), 1.5, 0.1)[0]
+    # The pose the car stands at is not checked: a neighbour already within the margin does not pin it.
+    touching = _boxes_raster(spec, [(-2.0, 2.0, car.width / 2.0 + 0.05, car.width / 2.0 + 2.0)])
+    assert not arc_blocked(touching, xs, ys, np.zeros(1), np.array([True]), 1.5, 0.0)[0]
+    with pytest.raises(ValueError, match="occupied must be"):
+        arc_blocked(ahead[:, :10], xs, ys, np.zeros(2), np.zeros(2, bool), 1.5, 0.1)
+
+
+def test_pullaway_check_leaves_a_stalled_car_facing_a_parked_car_standing():
+    from gym_parking.rig import BEV_CLASSES
+
+    with pytest.raises(ValueError, match="arc_resume"):
+        tiny_config(pedestrian_guard="arc", pedestrian_guard_pullaway_check_m=1.5)
+    with pytest.raises(ValueError, match="bev_gt"):
+        tiny_config(pedestrian_guard="arc_resume", pedestrian_guard_pullaway_check_m=1.5)
+    with pytest.raises(ValueError, match="finite and >= 0"):
+        tiny_config(pedestrian_guard="arc_resume", perception="bev_gt", pedestrian_guard_pullaway_margin_m=-1)
+    torch.manual_seed(0)
+    cfg = tiny_config(
+        perception="bev_gt",
+        pedestrian_guard="arc_resume",
+        pedestrian_guard_unstall_steps=2,
+        pedestrian_guard_pullaway_check_m=1.5,
+    )
+    policy = ParkformerPolicy(cfg).eval()
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    tok = policy.model.tokenizer
+    with torch.no_grad():  # a network that always brakes, and pulls away forwards when forced
+        policy.model.decoder.head.bias[tok.offsets[0]] += 100.0
+        policy.model.decoder.head.bias[tok.offsets[2]] += 100.0
+    obs = observation(synthetic_batch(2, seed=3))
+    obs[OBS_STATE][:, 0] = 0.0
+    obs[OBS_STATE][:, 2] = 0.0  # wheels straight
+    obs["observation.goal"] = torch.tensor([[6.0, 4.0, 0.0], [6.0, 4.0, 0.0]])
+    obs[OBS_PEDESTRIANS] = torch.zeros(2, MAX_PEDESTRIANS, PED_HISTORY, PED_FEATURES)
+    # Row 0: a parked car 1 m past the front bumper; row 1: the same car 4 m further on.
+    spec = cfg.bev_spec
+    bev = torch.zeros(2, len(BEV_CLASSES), *spec.shape)
+    front = VehicleParams().length / 2.0
+    bev[0, BEV_CLASSES.index("vehicle")] = torch.from_numpy(
+        _boxes_raster(spec, [(front + 1.0, 9.0, -1, 1)])[0]
+    )
+    bev[1, BEV_CLASSES.index("vehicle")] = torch.from_numpy(
+        _boxes_raster(spec, [(front + 5.0, 9.0, -1, 1)])[0]
+    )
+    obs["observation.bev"] = bev
+    policy.reset()
+    pedals = [policy.select_action(obs)[:, 0].tolist() for _ in range(3)]
+    assert pedals[0] == [FULL_BRAKE, FULL_BRAKE]
+    # The second standing step calls for the breaker: row 1 is pulled away, row 0 would drive into the car.
+    assert pedals[1][0] == FULL_BRAKE and pedals[1][1] > 0.0
+    assert pedals[2][0] == FULL_BRAKE and pedals[2][1] > 0.0
+    # Without the check the same policy pulls both away.
+    policy.config.pedestrian_guard_pullaway_check_m = 0.0
+    policy.reset()
+    pedals = [policy.select_action(obs)[:, 0].tolist() for _ in range(2)]
+    assert pedals[1][0] > 0.0 and pedals[1][1] > 0.0
