@@ -11,7 +11,6 @@ and whether the resume forced a pull-away (and whether the guard then held that 
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -20,26 +19,14 @@ import numpy as np
 import torch
 
 sys.path.insert(0, str(Path(__file__).parent))
-from paired import load, outcome  # noqa: E402
+from paired import outcome  # noqa: E402
+from rerun import rerun_setup  # noqa: E402
 
-from lerobot_parkformer.benchmark.protocol import make_runs  # noqa: E402
-from lerobot_parkformer.benchmark.runner import load_policy, run_policy  # noqa: E402
+from lerobot_parkformer.benchmark.runner import run_policy  # noqa: E402
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("ckpt")
-    ap.add_argument("a")
-    ap.add_argument("b")
-    ap.add_argument("--scenario", default="perpendicular")
-    ap.add_argument("--limit", type=int, default=32)
-    ap.add_argument("--json", required=True)
-    args = ap.parse_args()
-    torch.set_num_threads(1)
-    a, b = load(args.a), load(args.b)
-    seeds = [s for s in a if outcome(a[s]) == "success" and outcome(b[s]) == "timeout"][: args.limit]
-    runs = [r for r in make_runs(args.scenario) if r.seed in seeds]
-    lp = load_policy(args.ckpt, args.scenario)
+    args, a, b, runs, lp = rerun_setup(lambda ra, rb: outcome(ra) == "success" and outcome(rb) == "timeout")
     policy = lp.policy
     log: list[dict] = []
     original = policy.guard

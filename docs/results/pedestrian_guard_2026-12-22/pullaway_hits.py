@@ -13,21 +13,19 @@ checked against B's stored terminations (the same seeds give the same runs).
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
 
 import numpy as np
-import torch
 
 sys.path.insert(0, str(Path(__file__).parent))
-from paired import hit_kind, load, outcome  # noqa: E402
+from paired import hit_kind, outcome  # noqa: E402
+from rerun import rerun_setup  # noqa: E402
 
 from gym_parking.features import OBS_BEV  # noqa: E402
 from gym_parking.rig import BEV_CLASSES  # noqa: E402
-from lerobot_parkformer.benchmark.protocol import make_runs  # noqa: E402
-from lerobot_parkformer.benchmark.runner import load_policy, run_policy  # noqa: E402
+from lerobot_parkformer.benchmark.runner import run_policy  # noqa: E402
 from lerobot_parkformer.guard import arc_blocked  # noqa: E402
 from lerobot_parkformer.modeling_parkformer import STEER_STATE_INDEX  # noqa: E402
 
@@ -36,19 +34,9 @@ CHECK_LENGTHS = (1.5, 3.0, 5.0)
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("ckpt")
-    ap.add_argument("a")
-    ap.add_argument("b")
-    ap.add_argument("--scenario", default="perpendicular")
-    ap.add_argument("--limit", type=int, default=32)
-    ap.add_argument("--json", required=True)
-    args = ap.parse_args()
-    torch.set_num_threads(1)
-    a, b = load(args.a), load(args.b)
-    seeds = [s for s in a if outcome(a[s]) != "collision" and hit_kind(b[s]) == "obstacle"][: args.limit]
-    runs = [r for r in make_runs(args.scenario) if r.seed in seeds]
-    lp = load_policy(args.ckpt, args.scenario)
+    args, a, b, runs, lp = rerun_setup(
+        lambda ra, rb: outcome(ra) != "collision" and hit_kind(rb) == "obstacle"
+    )
     policy = lp.policy
     if policy.config.pedestrian_guard != "arc_resume":
         raise SystemExit(
