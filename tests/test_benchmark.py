@@ -357,6 +357,30 @@ def test_policy_row_batched_runner_with_video(tiny_checkpoint: Path, tmp_path: P
     assert frame.shape[1] == 3 * frame.shape[0]
 
 
+def test_a_row_with_the_pedestrian_guard_is_labelled_as_a_rule(
+    tiny_checkpoint: Path, tmp_path: Path, episodes
+) -> None:
+    import shutil
+
+    from lerobot_parkformer.benchmark.runner import guard_rule_of
+
+    assert guard_rule_of(tiny_checkpoint) is None  # the network alone
+    guarded = tmp_path / "guarded"
+    shutil.copytree(tiny_checkpoint, guarded)
+    cfg = json.loads((guarded / "config.json").read_text())
+    cfg.update(pedestrian_guard="arc_resume", pedestrian_guard_unstall_steps=10)
+    (guarded / "config.json").write_text(json.dumps(cfg))
+    rule = guard_rule_of(guarded)
+    assert rule == "pedestrian_guard='arc_resume', unstall_steps=10"
+    table = _table({"pf": M.summarize(episodes), "pf_guard": M.summarize(episodes)})
+    table["scenarios"]["perpendicular"]["rows"]["pf_guard"]["test_time_rule"] = rule
+    md = M.markdown_table(table)
+    assert f"not the paper's end-to-end policy; `docs/policy.md`): pf_guard: `{rule}`." in md
+    assert "pf:" not in md.split("Rows with a test-time rule")[1].split("\n")[0]
+    # A table without guarded rows says nothing of rules.
+    assert "test-time rule" not in M.markdown_table(_table({"pf": M.summarize(episodes)}))
+
+
 def test_a_sampling_policy_row_repeats_bit_for_bit(tiny_checkpoint: Path, tmp_path: Path) -> None:
     """decoding="sample": the runner seeds torch per batch and the videos' extra forward passes draw from a forked
     RNG, so the same runs give the same poses, filmed or not; and sampling does drive differently from greedy."""

@@ -381,6 +381,13 @@ def markdown_table(table: dict) -> str:
                 f"{_fmt_mean(s['APT_s'], 1)} | {_fmt_ms(lat['median'])}{bs} | "
                 f"{rs.get('checkpoint') or '-'} | {rs.get('training_budget') or '-'} |"
             )
+        ruled = {row: rs["test_time_rule"] for row, rs in sc["rows"].items() if rs.get("test_time_rule")}
+        if ruled:
+            lines.append("")
+            lines.append(
+                "Rows with a test-time rule on top of the network (not the paper's end-to-end policy; "
+                "`docs/policy.md`): " + "; ".join(f"{row}: `{rule}`" for row, rule in ruled.items()) + "."
+            )
         lines.append("")
         lines.append("Per-slot success (successes / runs):")
         lines.append("")

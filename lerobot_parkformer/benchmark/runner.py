@@ -535,6 +535,24 @@ def training_budget_of(policy_path: str | Path) -> str | None:
     return f"{steps} steps x batch {cfg.get('batch_size')}" + (f" on {ds}" if ds else "")
 
 
+TEST_TIME_RULE_OPTIONS = ("pedestrian_guard_unstall_steps", "pedestrian_guard_pullaway_check_m")
+"""Options of ``pedestrian_guard`` a row's label names when they are on (non-zero)."""
+
+
+def guard_rule_of(policy_path: str | Path) -> str | None:
+    """The test-time rule a checkpoint's ``config.json`` puts on top of its network, as text (e.g.
+    ``"pedestrian_guard='arc_resume', unstall_steps=10"``); None where the network drives alone.
+
+    A table marks such a row, so that a rule (not in the paper) is never read as ParkFormer itself."""
+    cfg = json.loads((Path(policy_path) / "config.json").read_text())
+    guard = cfg.get("pedestrian_guard") or "none"
+    if guard == "none":
+        return None
+    parts = [f"pedestrian_guard={guard!r}"]
+    parts += [f"{k.removeprefix('pedestrian_guard_')}={cfg[k]}" for k in TEST_TIME_RULE_OPTIONS if cfg.get(k)]
+    return ", ".join(parts)
+
+
 # ============================================================================================== lerobot-eval
 def lerobot_eval_command(
     policy_path: str | Path,
