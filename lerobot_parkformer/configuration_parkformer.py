@@ -168,8 +168,9 @@ class ParkformerConfig(PreTrainedConfig):
     "arc" runs the expert's pedestrian test on the car's own arc (its road-wheel angle, the gear the decoded action
     asks for, 6 m, 4 s) on every selected action and replaces the pedal by a full brake where a walker is on the arc
     and the car would move; stateless. "arc_resume" also pulls a car it has held away again (see
-    ``pedestrian_guard_resume_speed``); it keeps one mark per batch row, cleared by ``reset()``. Both need the dataset's ``observation.state`` statistics to read the raw speed
-    and wheel angle (a checkpoint's saved preprocessor has them). "none" (the default): the network alone."""
+    ``pedestrian_guard_resume_speed``); it keeps one mark per batch row, cleared by ``reset()``. Both need the
+    dataset's ``observation.state`` statistics to read the raw speed and wheel angle (a checkpoint's saved
+    preprocessor has them). "none" (the default): the network alone."""
     pedestrian_guard_margin_m: float = 0.4
     """Clearance the guard keeps between a predicted pedestrian disc and the car's outline, m (the expert's)."""
     pedestrian_guard_resume_speed: float = 0.3

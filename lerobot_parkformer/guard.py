@@ -143,9 +143,8 @@ def arc_blocked(
         if len(pts) == 0:
             continue
         curvature = np.tan(float(wheel_angle[b])) / params.wheelbase
-        poses = arc_poses(rear, -1 if reverse[b] else 1, curvature, length, step)[
-            1:
-        ]  # (N, 3) rear-axle poses
+        # (N, 3) rear-axle poses past the one the car stands at.
+        poses = arc_poses(rear, -1 if reverse[b] else 1, curvature, length, step)[1:]
         # The cells in each pose's rear-axle frame (N, P, 2).
         dx = pts[None, :, 0] - poses[:, None, 0]
         dy = pts[None, :, 1] - poses[:, None, 1]

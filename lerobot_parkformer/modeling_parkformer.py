@@ -796,9 +796,8 @@ class ParkformerPolicy(PreTrainedPolicy):
             candidates = marked | (count >= cfg.pedestrian_guard_unstall_steps)
         resume = candidates & ~held & standing & (action[:, 0] <= 0.0) & goal_far
         if resume.any():
-            forced = self.model.generate(memory, 1, generator, self._sample_first(batch), go_first=resume)[
-                :, 0
-            ]
+            sample_first = self._sample_first(batch)
+            forced = self.model.generate(memory, 1, generator, sample_first, go_first=resume)[:, 0]
             forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
             if cfg.pedestrian_guard_pullaway_check_m > 0:
                 resume = resume & ~self._pullaway_blocked(batch, forced, resume)
