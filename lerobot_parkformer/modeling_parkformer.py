@@ -811,9 +811,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         car into a parked car or an obstacle of the batch's GT BEV raster (:func:`~lerobot_parkformer.guard.arc_blocked`)."""
         cfg = self.config
         blocked = torch.zeros_like(rows)
-        idx = torch.nonzero(rows).flatten()
-        if len(idx) == 0:
-            return blocked
+        idx = torch.nonzero(rows).flatten()  # the caller passes at least one row
         raster = self.model.resample_bev(batch[OBS_BEV][idx])  # (n, 5, rows, cols) {0, 1}
         occupied = raster[:, [BEV_CLASSES.index("vehicle"), BEV_CLASSES.index("obstacle")]].amax(dim=1) > 0.5
         wheel = self._raw_state_entry(batch, STEER_STATE_INDEX, "pedestrian_guard_pullaway_check_m")[idx]
