@@ -131,7 +131,7 @@ def frames_probe(args: argparse.Namespace) -> dict[str, Any]:
             if variant == "no acceleration":
                 batch[OBS_STATE][:, 1] = 0.0  # the normalized dataset mean
             with torch.inference_mode():
-                memory, _ = model.encode(batch)
+                memory, _ = lp.policy.encode(batch)
                 out[variant] = model.generate(memory, 1)[:, 0, 0].numpy()
         return out
 

@@ -118,6 +118,14 @@ class ParkformerConfig(PreTrainedConfig):
     ego_state_indices: list[int] = field(default_factory=lambda: [0, 1, 2, 3])
     """Entries of observation.state fed to the ego MLP. The paper uses speed and acceleration ([0, 1]); our world
     also has a steering-rate limit and stop-to-shift gears, so the current steer angle and gear are included."""
+    arc_hazard_input: bool = False
+    """Exploratory, not in the paper (session 43): feed the network the pedestrian guard's arc test
+    (:func:`lerobot_parkformer.guard.arc_hazards`, the expert's 6 m / 4 s / 0.4 m test on the car's own arc at its
+    road-wheel angle) for the forward and the reverse gear, a (B, 2) {0, 1} vector computed from the raw
+    pedestrian history, speed and wheel angle, through a bias-free linear map (zero-initialised, so a checkpoint
+    without it fine-tunes from its own function) added to the motion context. A hand-made input, so a row with it
+    stands beside ParkFormer. Needs ``use_pedestrians=True`` and the dataset's ``observation.state`` statistics.
+    False (the default): the paper's inputs."""
     ego_state_knockout: list[int] = field(default_factory=list)
     """Entries of observation.state (a subset of ``ego_state_indices``) fed to the ego MLP as 0, their normalized
     dataset mean, so the policy cannot use them while its layer shapes stay those of a checkpoint it fine-tunes.
@@ -353,6 +361,10 @@ class ParkformerConfig(PreTrainedConfig):
         if self.brake_onset_near_pedestrian and self.brake_onset_loss_weight == 1.0:
             raise ValueError(
                 "brake_onset_near_pedestrian selects onsets for brake_onset_loss_weight, which is off (1)"
+            )
+        if self.arc_hazard_input and not self.use_pedestrians:
+            raise ValueError(
+                "arc_hazard_input=True needs use_pedestrians=True (it reads observation.pedestrians)"
             )
         if self.pedestrian_guard != "none" and not self.use_pedestrians:
             raise ValueError(f"pedestrian_guard={self.pedestrian_guard!r} needs use_pedestrians=True")

@@ -24,6 +24,7 @@ from collections import deque
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
 import torch.nn.functional as F  # noqa: N812
 from lerobot.policies.pretrained import PreTrainedPolicy
@@ -48,7 +49,7 @@ from gym_parking.rig import BEV_CLASSES
 from gym_parking.vehicle import VehicleParams
 
 from .configuration_parkformer import ParkformerConfig
-from .guard import arc_blocked, guard_actions
+from .guard import arc_blocked, arc_hazards, guard_actions
 from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
 from .lss import (
     IMAGE_STRIDE,
@@ -428,6 +429,11 @@ class ParkformerModel(nn.Module):
                 config.d_model, config.n_heads, config.dim_feedforward, config.dropout, config.goal_scale_m
             )
         self.motion = EgoPedestrianEncoder(config, self.n_tokens)
+        if config.arc_hazard_input:
+            # Zero-initialised: a checkpoint without this input (its key missing on loading) starts out computing
+            # exactly what it did, and the fine-tune learns what the hazard bits are worth.
+            self.hazard_embed = nn.Linear(2, config.d_motion, bias=False)
+            nn.init.zeros_(self.hazard_embed.weight)
         self.fuse_pos = nn.Parameter(torch.randn(self.n_tokens, dim) * 0.02)
         layer = nn.TransformerEncoderLayer(
             dim, config.n_heads, config.dim_feedforward, config.dropout, batch_first=True, norm_first=True
@@ -488,9 +494,20 @@ class ParkformerModel(nn.Module):
         return (in_x[:, :, None] & in_y[:, None, :]).float()[:, None]
 
     # --- encoder -----------------------------------------------------------------------------------------
-    def encode(self, batch: dict[str, Tensor], with_future: bool = False) -> tuple[Tensor, dict[str, Any]]:
-        """Batch -> memory (B, N, D) and intermediate outputs (depth logits, BEV, attention, pedestrians)."""
+    def encode(
+        self, batch: dict[str, Tensor], with_future: bool = False, arc_hazard: Tensor | None = None
+    ) -> tuple[Tensor, dict[str, Any]]:
+        """Batch -> memory (B, N, D) and intermediate outputs (depth logits, BEV, attention, pedestrians).
+
+        ``arc_hazard`` (B, 2) {0, 1}: the arc test for the forward and the reverse gear, required with
+        ``arc_hazard_input`` (:meth:`ParkformerPolicy.arc_hazard` computes it from the raw observation).
+        """
         cfg = self.config
+        if cfg.arc_hazard_input and arc_hazard is None:
+            raise ValueError(
+                "arc_hazard_input=True: encode needs arc_hazard (B, 2); call ParkformerPolicy.encode, which "
+                "computes it from the batch"
+            )
         aux: dict[str, Any] = {}
         if cfg.perception == "cameras":
             bev, aux["depth_logits"] = self.camera_bev(batch)
@@ -511,6 +528,12 @@ class ParkformerModel(nn.Module):
         motion, aux["ped_pred"], aux["ped_present"] = self.motion(
             batch[OBS_STATE].float(), batch.get(OBS_PEDESTRIANS), future
         )
+        if cfg.arc_hazard_input:
+            if tuple(arc_hazard.shape) != (tokens.shape[0], 2):
+                raise ValueError(
+                    f"arc_hazard must be (B, 2) = ({tokens.shape[0]}, 2), got {tuple(arc_hazard.shape)}"
+                )
+            motion = motion + self.hazard_embed(arc_hazard.to(motion.dtype))[:, None]
         fused = torch.cat([tokens, motion.expand(tokens.shape[0], self.n_tokens, -1)], dim=-1) + self.fuse_pos
         return self.encoder(fused), aux
 
@@ -650,7 +673,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         ``dataset_stats`` were passed."""
         policy = super().from_pretrained(pretrained_name_or_path, **kwargs)
         needs_raw_state = (
-            policy.config.decoding == "sample_standing" or policy.config.pedestrian_guard != "none"
+            policy.config.decoding == "sample_standing"
+            or policy.config.pedestrian_guard != "none"
+            or policy.config.arc_hazard_input
         )
         if policy._state_stats is None and needs_raw_state:
             policy._state_stats = saved_state_stats(Path(pretrained_name_or_path))
@@ -743,7 +768,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         """All predicted steps: (B, n_future_steps, 3) in env units."""
         self.eval()
         self._check_batch(batch)
-        memory, _ = self.model.encode(batch)
+        memory, _ = self.encode(batch)
         return self.model.generate(
             memory, self.config.n_future_steps, kwargs.get("generator"), self._sample_first(batch)
         )
@@ -755,7 +780,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         memory = None
         if not self._action_queue:
             self._check_batch(batch)
-            memory, _ = self.model.encode(batch)
+            memory, _ = self.encode(batch)
             actions = self.model.generate(
                 memory, self.config.n_action_steps, kwargs.get("generator"), self._sample_first(batch)
             )
@@ -850,7 +875,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         """(B,) probability the network gives to a throttle (> 0) as its next pedal token: 1 - P(brake or coast)."""
         self.eval()
         self._check_batch(batch)
-        memory, _ = self.model.encode(batch)
+        memory, _ = self.encode(batch)
         probs = self.model.first_pedal_distribution(memory)
         lo, hi = self.model.tokenizer.id_range(0)
         return (probs * self.model.go_ids[lo:hi]).sum(dim=-1)
@@ -870,7 +895,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         """
         self.eval()
         self._check_batch(batch)
-        memory, aux = self.model.encode(batch)
+        memory, aux = self.encode(batch)
         g = self.config.token_grid
         att = aux.get("goal_attention")
         att = att.reshape(att.shape[0], att.shape[1], g, g) if att is not None else None
@@ -883,6 +908,22 @@ class ParkformerPolicy(PreTrainedPolicy):
             "actions": self.model.generate(memory, cfg.n_future_steps),
             "bev_extent": torch.tensor([cfg.bev_x_min, cfg.bev_x_max, cfg.bev_y_min, cfg.bev_y_max]),
         }
+
+    def encode(self, batch: dict[str, Tensor], with_future: bool = False) -> tuple[Tensor, dict[str, Any]]:
+        """:meth:`ParkformerModel.encode` with the inputs the policy derives from the batch (``arc_hazard_input``)."""
+        hazard = self.arc_hazard(batch) if self.config.arc_hazard_input else None
+        return self.model.encode(batch, with_future=with_future, arc_hazard=hazard)
+
+    def arc_hazard(self, batch: dict[str, Tensor]) -> Tensor:
+        """(B, 2) float {0, 1}: the guard's arc test (the expert's defaults) on the batch's raw pedestrian history,
+        speed and wheel angle, for the forward (column 0) and the reverse gear (column 1)."""
+        needed_by = "arc_hazard_input"
+        speed = self._raw_state_entry(batch, 0, needed_by).detach().cpu().double().numpy()
+        wheel = self._raw_state_entry(batch, STEER_STATE_INDEX, needed_by).detach().cpu().double().numpy()
+        pedestrians = batch[OBS_PEDESTRIANS].detach().cpu().double().numpy()
+        gears = [np.full(len(speed), reverse) for reverse in (False, True)]
+        hazard = np.stack([arc_hazards(pedestrians, speed, wheel, g) for g in gears], axis=-1)
+        return torch.from_numpy(hazard).to(device=batch[OBS_STATE].device, dtype=torch.float32)
 
     # --- training ----------------------------------------------------------------------------------------
     def _sample_first(self, batch: dict[str, Tensor]) -> Tensor | None:
@@ -988,7 +1029,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             raise ValueError(
                 f"'{ACTION}' must be (B, {cfg.n_future_steps}, 3) (action_delta_indices), got {tuple(actions.shape)}"
             )
-        memory, aux = self.model.encode(batch, with_future=True)
+        memory, aux = self.encode(batch, with_future=True)
         tok = self.model.tokenizer
         tokens = tok.encode(actions, batch.get(f"{ACTION}_is_pad"))
         logits = self.model.decoder(tokens[:, :-1], memory)

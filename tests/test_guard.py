@@ -259,3 +259,41 @@ def test_pullaway_check_leaves_a_stalled_car_facing_a_parked_car_standing():
     policy.reset()
     pedals = [policy.select_action(obs)[:, 0].tolist() for _ in range(2)]
     assert pedals[1][0] > 0.0 and pedals[1][1] > 0.0
+
+
+def test_arc_hazard_input_starts_as_the_network_without_it_and_reads_the_arc_test():
+    with pytest.raises(ValueError, match="use_pedestrians"):
+        tiny_config(arc_hazard_input=True, use_pedestrians=False)
+    torch.manual_seed(0)
+    plain = ParkformerPolicy(tiny_config()).eval()
+    hazard = ParkformerPolicy(tiny_config(arc_hazard_input=True)).eval()
+    # A checkpoint without the input loads with its key missing (lerobot loads non-strictly): zero-initialised.
+    missing = hazard.load_state_dict(plain.state_dict(), strict=False).missing_keys
+    assert missing == ["model.hazard_embed.weight"]
+    obs = observation(synthetic_batch(4, seed=3))
+    obs[OBS_STATE][:, 0] = 0.0  # standing cars, straight wheels (the stats below make the state raw)
+    obs[OBS_STATE][:, 2] = 0.0
+    ahead, nobody = torch.from_numpy(_walker(4.0, 0.0, batch=4)), torch.zeros(4, MAX_PEDESTRIANS, 10, 7)
+    obs[OBS_PEDESTRIANS] = torch.stack([ahead[0], ahead[1], nobody[2], nobody[3]])
+    with pytest.raises(ValueError, match="arc_hazard_input"):  # the raw speed needs the state statistics
+        hazard.encode(obs)
+    hazard._state_stats = (torch.zeros(4), torch.ones(4))
+    # Forward meets the walker 4 m ahead, reverse backs away from it; nobody about: no hazard.
+    assert hazard.arc_hazard(obs).tolist() == [[1.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 0.0]]
+    with pytest.raises(ValueError, match="arc_hazard"):  # the bare model cannot compute it
+        hazard.model.encode(obs)
+    torch.testing.assert_close(hazard.encode(obs)[0], plain.encode(obs)[0])
+    # Once the map is non-zero, rows with a hazard change and rows without one do not.
+    with torch.no_grad():
+        hazard.model.hazard_embed.weight.normal_()
+    diff = (hazard.encode(obs)[0] - plain.encode(obs)[0]).abs().flatten(1).amax(dim=1)
+    assert (diff[:2] > 1e-3).all() and (diff[2:] < 1e-6).all()
+    # Training computes it too: the loss backpropagates into the map.
+    hazard.train()
+    hazard._state_stats = (torch.zeros(4), torch.ones(4))
+    batch = synthetic_batch(4, seed=3)
+    batch[OBS_STATE][:, 0] = 0.0
+    batch[OBS_PEDESTRIANS] = obs[OBS_PEDESTRIANS]
+    loss, _ = hazard.forward(batch)
+    loss.backward()
+    assert hazard.model.hazard_embed.weight.grad.abs().sum() > 0
