@@ -126,6 +126,10 @@ class ParkformerConfig(PreTrainedConfig):
     without it fine-tunes from its own function) added to the motion context. A hand-made input, so a row with it
     stands beside ParkFormer. Needs ``use_pedestrians=True`` and the dataset's ``observation.state`` statistics.
     False (the default): the paper's inputs."""
+    arc_hazard_lr_scale: float = 1.0
+    """With ``arc_hazard_input``: the hazard map's learning rate is ``optimizer_lr`` times this (its own optimizer
+    parameter group, as ACT's backbone group). At a fine-tune's learning rate the zero-initialised map barely moves
+    in 1,000 steps (session 43: column norms 0.03-0.05 against a motion context of norm ~5.7)."""
     ego_state_knockout: list[int] = field(default_factory=list)
     """Entries of observation.state (a subset of ``ego_state_indices``) fed to the ego MLP as 0, their normalized
     dataset mean, so the policy cannot use them while its layer shapes stay those of a checkpoint it fine-tunes.
@@ -362,6 +366,12 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 "brake_onset_near_pedestrian selects onsets for brake_onset_loss_weight, which is off (1)"
             )
+        if not (math.isfinite(self.arc_hazard_lr_scale) and self.arc_hazard_lr_scale > 0):
+            raise ValueError(
+                f"arc_hazard_lr_scale must be a finite number > 0, got {self.arc_hazard_lr_scale}"
+            )
+        if self.arc_hazard_lr_scale != 1.0 and not self.arc_hazard_input:
+            raise ValueError("arc_hazard_lr_scale scales the hazard map of arc_hazard_input, which is off")
         if self.arc_hazard_input and not self.use_pedestrians:
             raise ValueError(
                 "arc_hazard_input=True needs use_pedestrians=True (it reads observation.pedestrians)"

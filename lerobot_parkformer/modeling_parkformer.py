@@ -701,7 +701,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         self.config.set_action_bins(bins)
 
     def get_optim_params(self) -> Any:
-        return self.parameters()
+        """All parameters; with ``arc_hazard_lr_scale`` != 1 the hazard map in a group of its own at that scale."""
+        cfg = self.config
+        if not cfg.arc_hazard_input or cfg.arc_hazard_lr_scale == 1.0:
+            return self.parameters()
+        hazard = [p for n, p in self.named_parameters() if n.startswith("model.hazard_embed.")]
+        rest = [p for n, p in self.named_parameters() if not n.startswith("model.hazard_embed.")]
+        return [{"params": rest}, {"params": hazard, "lr": cfg.optimizer_lr * cfg.arc_hazard_lr_scale}]
 
     def reset(self) -> None:
         """Clear the queue of predicted actions (call at the start of each episode)."""

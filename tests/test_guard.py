@@ -297,3 +297,18 @@ def test_arc_hazard_input_starts_as_the_network_without_it_and_reads_the_arc_tes
     loss, _ = hazard.forward(batch)
     loss.backward()
     assert hazard.model.hazard_embed.weight.grad.abs().sum() > 0
+
+
+def test_arc_hazard_lr_scale_gives_the_map_its_own_optimizer_group():
+    with pytest.raises(ValueError, match="arc_hazard_lr_scale"):
+        tiny_config(arc_hazard_lr_scale=30.0)  # without the input there is no map to scale
+    with pytest.raises(ValueError, match="arc_hazard_lr_scale"):
+        tiny_config(arc_hazard_input=True, arc_hazard_lr_scale=0.0)
+    plain = ParkformerPolicy(tiny_config(arc_hazard_input=True))
+    assert len(list(plain.get_optim_params())) == len(list(plain.parameters()))  # one group, as before
+    policy = ParkformerPolicy(tiny_config(arc_hazard_input=True, arc_hazard_lr_scale=30.0, optimizer_lr=1e-4))
+    rest, hazard = policy.get_optim_params()
+    assert hazard["params"] == [policy.model.hazard_embed.weight] and hazard["lr"] == pytest.approx(3e-3)
+    assert "lr" not in rest and len(rest["params"]) == len(list(policy.parameters())) - 1
+    optimizer = policy.config.get_optimizer_preset().build(policy.get_optim_params())
+    assert [g["lr"] for g in optimizer.param_groups] == pytest.approx([1e-4, 3e-3])
