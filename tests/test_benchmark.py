@@ -381,6 +381,26 @@ def test_a_row_with_the_pedestrian_guard_is_labelled_as_a_rule(
     assert "test-time rule" not in M.markdown_table(_table({"pf": M.summarize(episodes)}))
 
 
+def test_a_row_with_the_arc_hazard_input_is_labelled(tiny_checkpoint: Path, tmp_path: Path, episodes) -> None:
+    import shutil
+
+    from lerobot_parkformer.benchmark.runner import hand_made_inputs_of
+
+    assert hand_made_inputs_of(tiny_checkpoint) is None  # the paper's inputs
+    fed = tmp_path / "fed"
+    shutil.copytree(tiny_checkpoint, fed)
+    cfg = json.loads((fed / "config.json").read_text())
+    cfg.update(arc_hazard_input=True, arc_hazard_lr_scale=30.0)
+    (fed / "config.json").write_text(json.dumps(cfg))
+    inputs = hand_made_inputs_of(fed)
+    assert inputs == "arc_hazard_input=True, arc_hazard_lr_scale=30.0"
+    table = _table({"pf": M.summarize(episodes), "pf_hz": M.summarize(episodes)})
+    table["scenarios"]["perpendicular"]["rows"]["pf_hz"]["hand_made_inputs"] = inputs
+    md = M.markdown_table(table)
+    assert f"the paper does not have (`docs/policy.md`): pf_hz: `{inputs}`." in md
+    assert "hand-made input" not in M.markdown_table(_table({"pf": M.summarize(episodes)}))
+
+
 def test_a_sampling_policy_row_repeats_bit_for_bit(tiny_checkpoint: Path, tmp_path: Path) -> None:
     """decoding="sample": the runner seeds torch per batch and the videos' extra forward passes draw from a forked
     RNG, so the same runs give the same poses, filmed or not; and sampling does drive differently from greedy."""

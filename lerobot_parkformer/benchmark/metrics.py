@@ -388,6 +388,14 @@ def markdown_table(table: dict) -> str:
                 "Rows with a test-time rule on top of the network (not the paper's end-to-end policy; "
                 "`docs/policy.md`): " + "; ".join(f"{row}: `{rule}`" for row, rule in ruled.items()) + "."
             )
+        fed = {row: rs["hand_made_inputs"] for row, rs in sc["rows"].items() if rs.get("hand_made_inputs")}
+        if fed:
+            lines.append("")
+            lines.append(
+                "Rows whose network has a hand-made input the paper does not have (`docs/policy.md`): "
+                + "; ".join(f"{row}: `{inputs}`" for row, inputs in fed.items())
+                + "."
+            )
         lines.append("")
         lines.append("Per-slot success (successes / runs):")
         lines.append("")

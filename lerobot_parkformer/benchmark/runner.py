@@ -553,6 +553,20 @@ def guard_rule_of(policy_path: str | Path) -> str | None:
     return ", ".join(parts)
 
 
+def hand_made_inputs_of(policy_path: str | Path) -> str | None:
+    """The inputs a checkpoint's ``config.json`` gives its network beyond the paper's, as text (e.g.
+    ``"arc_hazard_input=True, arc_hazard_lr_scale=30.0"``); None where it has the paper's inputs only.
+
+    A table marks such a row, as it marks a test-time rule: a hand-made feature is not ParkFormer itself."""
+    cfg = json.loads((Path(policy_path) / "config.json").read_text())
+    if not cfg.get("arc_hazard_input"):
+        return None
+    parts = ["arc_hazard_input=True"]
+    if cfg.get("arc_hazard_lr_scale", 1.0) != 1.0:
+        parts.append(f"arc_hazard_lr_scale={cfg['arc_hazard_lr_scale']}")
+    return ", ".join(parts)
+
+
 # ============================================================================================== lerobot-eval
 def lerobot_eval_command(
     policy_path: str | Path,
