@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -357,48 +358,48 @@ def test_policy_row_batched_runner_with_video(tiny_checkpoint: Path, tmp_path: P
     assert frame.shape[1] == 3 * frame.shape[0]
 
 
-def test_a_row_with_the_pedestrian_guard_is_labelled_as_a_rule(
+def _checkpoint_with(checkpoint: Path, folder: Path, **settings: Any) -> Path:
+    """A copy of ``checkpoint`` in ``folder`` with ``settings`` written into its config.json."""
+    import shutil
+
+    shutil.copytree(checkpoint, folder)
+    cfg = json.loads((folder / "config.json").read_text())
+    cfg.update(settings)
+    (folder / "config.json").write_text(json.dumps(cfg))
+    return folder
+
+
+def test_rows_with_a_guard_rule_or_a_hand_made_input_are_labelled(
     tiny_checkpoint: Path, tmp_path: Path, episodes
 ) -> None:
-    import shutil
+    from lerobot_parkformer.benchmark.runner import guard_rule_of, hand_made_inputs_of
 
-    from lerobot_parkformer.benchmark.runner import guard_rule_of
-
-    assert guard_rule_of(tiny_checkpoint) is None  # the network alone
-    guarded = tmp_path / "guarded"
-    shutil.copytree(tiny_checkpoint, guarded)
-    cfg = json.loads((guarded / "config.json").read_text())
-    cfg.update(pedestrian_guard="arc_resume", pedestrian_guard_unstall_steps=10)
-    (guarded / "config.json").write_text(json.dumps(cfg))
-    rule = guard_rule_of(guarded)
+    # The network alone, with the paper's inputs.
+    assert guard_rule_of(tiny_checkpoint) is None and hand_made_inputs_of(tiny_checkpoint) is None
+    guarded = _checkpoint_with(
+        tiny_checkpoint,
+        tmp_path / "guarded",
+        pedestrian_guard="arc_resume",
+        pedestrian_guard_unstall_steps=10,
+    )
+    fed = _checkpoint_with(tiny_checkpoint, tmp_path / "fed", arc_hazard_input=True, arc_hazard_lr_scale=30.0)
+    rule, inputs = guard_rule_of(guarded), hand_made_inputs_of(fed)
     assert rule == "pedestrian_guard='arc_resume', unstall_steps=10"
-    table = _table({"pf": M.summarize(episodes), "pf_guard": M.summarize(episodes)})
-    table["scenarios"]["perpendicular"]["rows"]["pf_guard"]["test_time_rule"] = rule
-    md = M.markdown_table(table)
-    assert f"not the paper's end-to-end policy; `docs/policy.md`): pf_guard: `{rule}`." in md
-    assert "pf:" not in md.split("Rows with a test-time rule")[1].split("\n")[0]
-    # A table without guarded rows says nothing of rules.
-    assert "test-time rule" not in M.markdown_table(_table({"pf": M.summarize(episodes)}))
-
-
-def test_a_row_with_the_arc_hazard_input_is_labelled(tiny_checkpoint: Path, tmp_path: Path, episodes) -> None:
-    import shutil
-
-    from lerobot_parkformer.benchmark.runner import hand_made_inputs_of
-
-    assert hand_made_inputs_of(tiny_checkpoint) is None  # the paper's inputs
-    fed = tmp_path / "fed"
-    shutil.copytree(tiny_checkpoint, fed)
-    cfg = json.loads((fed / "config.json").read_text())
-    cfg.update(arc_hazard_input=True, arc_hazard_lr_scale=30.0)
-    (fed / "config.json").write_text(json.dumps(cfg))
-    inputs = hand_made_inputs_of(fed)
     assert inputs == "arc_hazard_input=True, arc_hazard_lr_scale=30.0"
-    table = _table({"pf": M.summarize(episodes), "pf_hz": M.summarize(episodes)})
-    table["scenarios"]["perpendicular"]["rows"]["pf_hz"]["hand_made_inputs"] = inputs
+    assert guard_rule_of(fed) is None and hand_made_inputs_of(guarded) is None
+    table = _table({name: M.summarize(episodes) for name in ("pf", "pf_guard", "pf_hz")})
+    rows = table["scenarios"]["perpendicular"]["rows"]
+    rows["pf_guard"]["test_time_rule"] = rule
+    rows["pf_hz"]["hand_made_inputs"] = inputs
     md = M.markdown_table(table)
-    assert f"the paper does not have (`docs/policy.md`): pf_hz: `{inputs}`." in md
-    assert "hand-made input" not in M.markdown_table(_table({"pf": M.summarize(episodes)}))
+    rule_line = md.split("Rows with a test-time rule")[1].split("\n")[0]
+    assert f"not the paper's end-to-end policy; `docs/policy.md`): pf_guard: `{rule}`." in rule_line
+    assert "pf:" not in rule_line and "pf_hz" not in rule_line
+    input_line = md.split("Rows whose network has a hand-made input")[1].split("\n")[0]
+    assert input_line.endswith(f"the paper does not have (`docs/policy.md`): pf_hz: `{inputs}`.")
+    # A table of plain rows says nothing of rules or inputs.
+    plain = M.markdown_table(_table({"pf": M.summarize(episodes)}))
+    assert "test-time rule" not in plain and "hand-made input" not in plain
 
 
 def test_a_sampling_policy_row_repeats_bit_for_bit(tiny_checkpoint: Path, tmp_path: Path) -> None:
