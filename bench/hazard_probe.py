@@ -46,8 +46,8 @@ def probe(checkpoint: Path, repo_id: str, samples: int, seed: int) -> dict[str, 
     go = {v: [] for v in VARIANTS}
     hazard_in_gear, label_brake = [], []
     for chunk in np.array_split(idx, max(1, len(idx) // 64)):
-        raw = dataset_batch(ds, chunk)
-        actions = torch.stack([ds[int(i)]["action"] for i in chunk])  # (b, 3): the expert's next control
+        raw = dataset_batch(ds, chunk, extra_keys=("action",))
+        actions = raw.pop("action")  # (b, 3): the expert's next control, read with the inputs
         batch = lp.preprocessor(raw)
         with torch.inference_mode():
             hazard = policy.arc_hazard(batch)  # (b, 2): forward, reverse

@@ -83,16 +83,18 @@ def standing_groups(actions: np.ndarray, state: np.ndarray, episode: np.ndarray)
     }
 
 
-def dataset_batch(ds: Any, idx: np.ndarray) -> dict[str, Any]:
-    """The policy inputs of dataset frames ``idx`` as one unprocessed batch: state, goal, walkers, BEV stacked along
-    a new first axis, and an empty task per frame (what the preprocessor expects)."""
+def dataset_batch(ds: Any, idx: np.ndarray, extra_keys: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The policy inputs of dataset frames ``idx`` as one unprocessed batch: state, goal, walkers, BEV (and any
+    ``extra_keys`` of the same frames, e.g. the action) stacked along a new first axis, and an empty task per frame
+    (what the preprocessor expects)."""
     import torch
 
     from gym_parking.features import OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_STATE
 
     items = [ds[int(i)] for i in idx]
     batch: dict[str, Any] = {
-        k: torch.stack([it[k] for it in items]) for k in (OBS_STATE, OBS_GOAL, OBS_PEDESTRIANS, OBS_BEV)
+        k: torch.stack([it[k] for it in items])
+        for k in (OBS_STATE, OBS_GOAL, OBS_PEDESTRIANS, OBS_BEV, *extra_keys)
     }
     batch["task"] = [""] * len(items)
     return batch
