@@ -175,6 +175,14 @@ class ParkformerConfig(PreTrainedConfig):
     greedy policy stands for good with a pull-away probability below one half, this one leaves with that
     probability each step, and it decodes a moving car exactly as greedy does; session 35, not the default)."""
     temperature: float = 1.0
+    mirror_ensemble: bool = False
+    """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token
+    from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the
+    steer bins of the mirror read reversed), so the decoded steering has no handedness. The lot and the car's
+    kinematics are mirror-symmetric; the street (kerb on one side) is not, so there the mirror image is a world the
+    network has not seen. Costs a second row per sample in the encoder and decoder. Needs steer bins symmetric
+    about 0 and the dataset's ``observation.state`` statistics. Applies to the decoded actions
+    (``select_action``, ``predict_action_chunk``); ``explain`` and the probes read the network alone."""
     pedestrian_guard: str = "none"
     """A test-time rule on top of the network, not in the paper (session 38; :mod:`lerobot_parkformer.guard`):
     "arc" runs the expert's pedestrian test on the car's own arc (its road-wheel angle, the gear the decoded action

@@ -59,6 +59,7 @@ from .lss import (
     LiftSplat,
     select_rig,
 )
+from .mirror import mirror_batch, mirror_token_permutation, paired_batch
 from .pedestrian import PedestrianPredictor, trajectory_loss
 from .tokenizer import ControlTokenizer
 
@@ -307,8 +308,15 @@ class ControlDecoder(nn.Module):
         sample_first: Tensor | None = None,
         go_first: Tensor | None = None,
         go_first_ids: Tensor | None = None,
+        mirror_perm: Tensor | None = None,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
+
+        ``mirror_perm`` (vocab,) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed by
+        their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
+        Each token is chosen from the mixture (mean) of the two rows' distributions, the mirror row's read through
+        the permutation (its steer bins reversed), and fed back to the mirror row permuted; every other option
+        below then applies to the mixture.
 
         ``go_first`` (B,) bool with ``go_first_ids`` (vocab,) bool: rows whose first token (the next pedal) is the
         arg-max among ``go_first_ids`` (the throttle bins: the pedestrian guard's resume); the later tokens of those
@@ -322,16 +330,22 @@ class ControlDecoder(nn.Module):
         id inside the chosen group. Plain arg-max over the bins favours the full-brake bin, which holds its mass in
         one id, over a throttle whose mass is spread over several bins.
         """
-        b = memory.shape[0]
+        if mirror_perm is not None and memory.shape[0] % 2:
+            raise ValueError(f"mirror_perm needs a memory of 2B rows, got {memory.shape[0]}")
+        b = memory.shape[0] // 2 if mirror_perm is not None else memory.shape[0]
         mem_kv = [layer.memory_kv(memory) for layer in self.layers]
         caches: list[tuple[Tensor, Tensor] | None] = [None] * len(self.layers)
-        tok = torch.full((b,), bos_id, dtype=torch.long, device=memory.device)
+        tok_in = torch.full((memory.shape[0],), bos_id, dtype=torch.long, device=memory.device)
         out = []
         for s in range(n_tokens):
-            x = (self.tok_emb(tok) + self.pos[s])[:, None]
+            x = (self.tok_emb(tok_in) + self.pos[s])[:, None]
             for i, layer in enumerate(self.layers):
                 x, caches[i] = layer(x, mem_kv[i], caches[i])
             logits = self.head(self.norm(x[:, 0])).masked_fill(~allowed[s], float("-inf"))
+            if mirror_perm is not None:
+                # log of the mean of the two distributions, in the observation's frame (B, vocab)
+                logp = torch.log_softmax(logits, dim=-1)
+                logits = torch.logaddexp(logp[:b], logp[b:][:, mirror_perm]) - math.log(2.0)
             if sample:
                 probs = torch.softmax(logits / temperature, dim=-1)
                 tok = torch.multinomial(probs, 1, generator=generator)[:, 0]
@@ -350,6 +364,7 @@ class ControlDecoder(nn.Module):
                 forced = logits.masked_fill(~go_first_ids, float("-inf")).argmax(dim=-1)
                 tok = torch.where(go_first.to(tok.device), forced, tok)
             out.append(tok)
+            tok_in = tok if mirror_perm is None else torch.cat([tok, mirror_perm[tok]])
         return torch.stack(out, dim=1)
 
 
@@ -545,11 +560,14 @@ class ParkformerModel(nn.Module):
         generator: torch.Generator | None = None,
         sample_first: Tensor | None = None,
         go_first: Tensor | None = None,
+        mirrored: bool = False,
     ) -> Tensor:
         """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed.
 
         ``sample_first`` (B,) bool: rows whose first pedal is sampled (``decoding="sample_standing"``).
         ``go_first`` (B,) bool: rows whose first pedal is the arg-max throttle bin (the guard's resume).
+        ``mirrored``: the memory is (2B, N, D), the batch followed by its mirror image (``mirror_ensemble``);
+        each token comes from the mixture of the two (:meth:`ControlDecoder.generate`).
         """
         tok = self.tokenizer
         ids = self.decoder.generate(
@@ -564,6 +582,7 @@ class ParkformerModel(nn.Module):
             sample_first=sample_first,
             go_first=go_first,
             go_first_ids=self.go_ids,
+            mirror_perm=mirror_token_permutation(tok).to(memory.device) if mirrored else None,
         )
         return tok.decode(ids)
 
@@ -676,6 +695,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             policy.config.decoding == "sample_standing"
             or policy.config.pedestrian_guard != "none"
             or policy.config.arc_hazard_input
+            or policy.config.mirror_ensemble
         )
         if policy._state_stats is None and needs_raw_state:
             policy._state_stats = saved_state_stats(Path(pretrained_name_or_path))
@@ -774,9 +794,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         """All predicted steps: (B, n_future_steps, 3) in env units."""
         self.eval()
         self._check_batch(batch)
-        memory, _ = self.encode(batch)
+        memory = self._action_memory(batch)
         return self.model.generate(
-            memory, self.config.n_future_steps, kwargs.get("generator"), self._sample_first(batch)
+            memory,
+            self.config.n_future_steps,
+            kwargs.get("generator"),
+            self._sample_first(batch),
+            mirrored=self.config.mirror_ensemble,
         )
 
     @torch.no_grad()
@@ -786,9 +810,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         memory = None
         if not self._action_queue:
             self._check_batch(batch)
-            memory, _ = self.encode(batch)
+            memory = self._action_memory(batch)
             actions = self.model.generate(
-                memory, self.config.n_action_steps, kwargs.get("generator"), self._sample_first(batch)
+                memory,
+                self.config.n_action_steps,
+                kwargs.get("generator"),
+                self._sample_first(batch),
+                mirrored=self.config.mirror_ensemble,
             )
             self._action_queue.extend(actions.transpose(0, 1))
         action = self._action_queue.popleft()
@@ -828,7 +856,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         resume = candidates & ~held & standing & (action[:, 0] <= 0.0) & goal_far
         if resume.any():
             sample_first = self._sample_first(batch)
-            forced = self.model.generate(memory, 1, generator, sample_first, go_first=resume)[:, 0]
+            forced = self.model.generate(
+                memory, 1, generator, sample_first, go_first=resume, mirrored=cfg.mirror_ensemble
+            )[:, 0]
             forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
             if cfg.pedestrian_guard_pullaway_check_m > 0:
                 resume = resume & ~self._pullaway_blocked(batch, forced, resume)
@@ -919,6 +949,18 @@ class ParkformerPolicy(PreTrainedPolicy):
         """:meth:`ParkformerModel.encode` with the inputs the policy derives from the batch (``arc_hazard_input``)."""
         hazard = self.arc_hazard(batch) if self.config.arc_hazard_input else None
         return self.model.encode(batch, with_future=with_future, arc_hazard=hazard)
+
+    def _action_memory(self, batch: dict[str, Tensor]) -> Tensor:
+        """The memory the actions are decoded from: (B, N, D), or with ``mirror_ensemble`` (2B, N, D), the batch
+        followed by its mirror image (:mod:`lerobot_parkformer.mirror`)."""
+        if not self.config.mirror_ensemble:
+            return self.encode(batch)[0]
+        if self._state_stats is None:
+            raise ValueError(
+                "mirror_ensemble needs the dataset's observation.state statistics to mirror the normalized "
+                "steer angle; build the policy with dataset_stats or load it from a local checkpoint folder"
+            )
+        return self.encode(paired_batch(batch, mirror_batch(batch, *self._state_stats)))[0]
 
     def arc_hazard(self, batch: dict[str, Tensor]) -> Tensor:
         """(B, 2) float {0, 1}: the guard's arc test (the expert's defaults) on the batch's raw pedestrian history,
