@@ -10,6 +10,7 @@ from lerobot.optim import AdamWConfig
 from lerobot.optim.schedulers import CosineAnnealingWithWarmupSchedulerConfig
 
 from gym_parking.action_bins import DEFAULT_ACTION_BINS, ActionBins
+from gym_parking.env import TASK_DESCRIPTIONS
 from gym_parking.features import (
     OBS_BEV,
     OBS_GOAL,
@@ -130,6 +131,18 @@ class ParkformerConfig(PreTrainedConfig):
     """With ``arc_hazard_input``: the hazard map's learning rate is ``optimizer_lr`` times this (its own optimizer
     parameter group, as ACT's backbone group). At a fine-tune's learning rate the zero-initialised map barely moves
     in 1,000 steps (session 43: column norms 0.03-0.05 against a motion context of norm ~5.7)."""
+    mirror_augment_prob: float = 0.0
+    """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): in training, each sample of
+    ``mirror_augment_scenarios`` is replaced by its mirror image (ego y -> -y in every input and target, the steer
+    of its actions negated) with this probability. The lot and the car's kinematics are mirror-symmetric, so the
+    mirror image is another valid demonstration; it teaches the network to steer without a handedness (the
+    default's lot runs end with a heading error of one sign, ``bench/mirror_probe.py``). Needs steer bins
+    symmetric about 0, the dataset's ``observation.state`` statistics and the batch's ``task`` strings. 0 (the
+    default): off."""
+    mirror_augment_scenarios: list[str] = field(default_factory=lambda: ["perpendicular"])
+    """The scenarios (``gym_parking.env.TASK_DESCRIPTIONS`` keys, read from each sample's ``task``) whose samples
+    ``mirror_augment_prob`` mirrors. The street is left out by default: its kerb is on one side, so its mirror
+    image is a world the benchmark never shows."""
     ego_state_knockout: list[int] = field(default_factory=list)
     """Entries of observation.state (a subset of ``ego_state_indices``) fed to the ego MLP as 0, their normalized
     dataset mean, so the policy cannot use them while its layer shapes stay those of a checkpoint it fine-tunes.
@@ -380,6 +393,14 @@ class ParkformerConfig(PreTrainedConfig):
             )
         if self.arc_hazard_lr_scale != 1.0 and not self.arc_hazard_input:
             raise ValueError("arc_hazard_lr_scale scales the hazard map of arc_hazard_input, which is off")
+        if not (math.isfinite(self.mirror_augment_prob) and 0.0 <= self.mirror_augment_prob <= 1.0):
+            raise ValueError(f"mirror_augment_prob must be in [0, 1], got {self.mirror_augment_prob}")
+        unknown = sorted(set(self.mirror_augment_scenarios) - set(TASK_DESCRIPTIONS))
+        if unknown or not self.mirror_augment_scenarios:
+            raise ValueError(
+                f"mirror_augment_scenarios must be a non-empty subset of {sorted(TASK_DESCRIPTIONS)}, got "
+                f"{self.mirror_augment_scenarios}"
+            )
         if self.arc_hazard_input and not self.use_pedestrians:
             raise ValueError(
                 "arc_hazard_input=True needs use_pedestrians=True (it reads observation.pedestrians)"

@@ -31,6 +31,7 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from torch import Tensor, nn
 
 from gym_parking.action_bins import ActionBins
+from gym_parking.env import TASK_DESCRIPTIONS
 from gym_parking.expert.controller import YieldConfig
 from gym_parking.features import (
     ACTION,
@@ -683,6 +684,10 @@ class ParkformerPolicy(PreTrainedPolicy):
             mean, std = (torch.as_tensor(state_stats[k]).flatten().float() for k in ("mean", "std"))
             self._state_stats = (mean, std)
         self.model = ParkformerModel(config)
+        if config.mirror_ensemble or config.mirror_augment_prob > 0:
+            mirror_token_permutation(
+                self.model.tokenizer
+            )  # raises here, not mid-run, on asymmetric steer bins
         self.reset()
 
     @classmethod
@@ -962,6 +967,37 @@ class ParkformerPolicy(PreTrainedPolicy):
             )
         return self.encode(paired_batch(batch, mirror_batch(batch, *self._state_stats)))[0]
 
+    def _mirror_augment(self, batch: dict[str, Tensor]) -> dict[str, Tensor]:
+        """``mirror_augment_prob``: the batch with each sample of ``mirror_augment_scenarios`` replaced, with that
+        probability, by its mirror image (:func:`~lerobot_parkformer.mirror.mirror_batch`, actions' steer
+        negated). Draws from torch's global generator, which lerobot-train seeds."""
+        cfg = self.config
+        if self._state_stats is None:
+            raise ValueError(
+                "mirror_augment_prob > 0 needs the dataset's observation.state statistics to mirror the "
+                "normalized steer angle (lerobot-train passes them, except on --resume: restart the run instead)"
+            )
+        tasks = batch.get("task")
+        if not isinstance(tasks, (list, tuple)) or len(tasks) != batch[ACTION].shape[0]:
+            raise ValueError(
+                "mirror_augment_prob > 0 needs the batch's 'task' strings (one per sample) to find the samples "
+                f"of {cfg.mirror_augment_scenarios}"
+            )
+        wanted = {TASK_DESCRIPTIONS[s] for s in cfg.mirror_augment_scenarios}
+        device = batch[ACTION].device
+        eligible = torch.tensor([t in wanted for t in tasks], dtype=torch.bool, device=device)
+        rows = eligible & (torch.rand(len(tasks), device=device) < cfg.mirror_augment_prob)
+        if not rows.any():
+            return batch
+        mirrored = mirror_batch(batch, *self._state_stats)
+        mirrored[ACTION] = batch[ACTION] * torch.tensor([1.0, -1.0, 1.0], device=device)
+        out = dict(batch)
+        for key, value in mirrored.items():
+            if isinstance(value, Tensor) and value is not batch[key]:
+                pick = rows.view(-1, *([1] * (value.ndim - 1)))
+                out[key] = torch.where(pick, value.to(batch[key].dtype), batch[key])
+        return out
+
     def arc_hazard(self, batch: dict[str, Tensor]) -> Tensor:
         """(B, 2) float {0, 1}: the guard's arc test (the expert's defaults) on the batch's raw pedestrian history,
         speed and wheel angle, for the forward (column 0) and the reverse gear (column 1)."""
@@ -1077,6 +1113,9 @@ class ParkformerPolicy(PreTrainedPolicy):
             raise ValueError(
                 f"'{ACTION}' must be (B, {cfg.n_future_steps}, 3) (action_delta_indices), got {tuple(actions.shape)}"
             )
+        if self.training and cfg.mirror_augment_prob > 0:
+            batch = self._mirror_augment(batch)
+            actions = batch[ACTION]
         memory, aux = self.encode(batch, with_future=True)
         tok = self.model.tokenizer
         tokens = tok.encode(actions, batch.get(f"{ACTION}_is_pad"))

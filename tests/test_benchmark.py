@@ -369,13 +369,14 @@ def _checkpoint_with(checkpoint: Path, folder: Path, **settings: Any) -> Path:
     return folder
 
 
-def test_rows_with_a_guard_rule_or_a_hand_made_input_are_labelled(
+def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labelled(
     tiny_checkpoint: Path, tmp_path: Path, episodes
 ) -> None:
-    from lerobot_parkformer.benchmark.runner import guard_rule_of, hand_made_inputs_of
+    from lerobot_parkformer.benchmark.runner import decoding_of, guard_rule_of, hand_made_inputs_of
 
-    # The network alone, with the paper's inputs.
+    # The network alone, with the paper's inputs and greedy decoding.
     assert guard_rule_of(tiny_checkpoint) is None and hand_made_inputs_of(tiny_checkpoint) is None
+    assert decoding_of(tiny_checkpoint) is None
     guarded = _checkpoint_with(
         tiny_checkpoint,
         tmp_path / "guarded",
@@ -387,11 +388,20 @@ def test_rows_with_a_guard_rule_or_a_hand_made_input_are_labelled(
     assert rule == "pedestrian_guard='arc_resume', unstall_steps=10"
     assert inputs == "arc_hazard_input=True, arc_hazard_lr_scale=30.0"
     assert guard_rule_of(fed) is None and hand_made_inputs_of(guarded) is None
-    table = _table({name: M.summarize(episodes) for name in ("pf", "pf_guard", "pf_hz")})
+    mirrored = _checkpoint_with(
+        tiny_checkpoint, tmp_path / "mirrored", mirror_ensemble=True, decoding="pedal_mass"
+    )
+    how = decoding_of(mirrored)
+    assert how == "decoding='pedal_mass', mirror_ensemble=True"
+    assert decoding_of(guarded) is None and guard_rule_of(mirrored) is None
+    table = _table({name: M.summarize(episodes) for name in ("pf", "pf_guard", "pf_hz", "pf_me")})
     rows = table["scenarios"]["perpendicular"]["rows"]
     rows["pf_guard"]["test_time_rule"] = rule
     rows["pf_hz"]["hand_made_inputs"] = inputs
+    rows["pf_me"]["decoding"] = how
     md = M.markdown_table(table)
+    decoding_line = md.split("Rows decoded otherwise")[1].split("\n")[0]
+    assert decoding_line.endswith(f"network alone (`docs/policy.md`): pf_me: `{how}`.")
     rule_line = md.split("Rows with a test-time rule")[1].split("\n")[0]
     assert f"not the paper's end-to-end policy; `docs/policy.md`): pf_guard: `{rule}`." in rule_line
     assert "pf:" not in rule_line and "pf_hz" not in rule_line
@@ -399,7 +409,9 @@ def test_rows_with_a_guard_rule_or_a_hand_made_input_are_labelled(
     assert input_line.endswith(f"the paper does not have (`docs/policy.md`): pf_hz: `{inputs}`.")
     # A table of plain rows says nothing of rules or inputs.
     plain = M.markdown_table(_table({"pf": M.summarize(episodes)}))
-    assert "test-time rule" not in plain and "hand-made input" not in plain
+    assert (
+        "test-time rule" not in plain and "hand-made input" not in plain and "decoded otherwise" not in plain
+    )
 
 
 def test_a_sampling_policy_row_repeats_bit_for_bit(tiny_checkpoint: Path, tmp_path: Path) -> None:

@@ -4,6 +4,7 @@ import pytest
 import torch
 
 from gym_parking.action_bins import ActionBins
+from gym_parking.env import TASK_DESCRIPTIONS
 from gym_parking.features import (
     CAMERA_KEYS,
     OBS_BEV,
@@ -104,3 +105,52 @@ def test_mirror_ensemble_refuses_a_policy_without_state_statistics():
     policy._state_stats = None
     with pytest.raises(ValueError, match="mirror_ensemble needs the dataset's observation.state"):
         policy.select_action(observation(synthetic_batch(1)))
+
+
+def _augment_pair(prob: float, scenarios: list[str]) -> tuple[ParkformerPolicy, ParkformerPolicy]:
+    torch.manual_seed(0)
+    # No teacher forcing: its draws would come after the augmentation's and differ between the two policies.
+    fixed = dict(perception="bev_gt", ped_teacher_forcing=0.0)
+    aug = ParkformerPolicy(tiny_config(**fixed, mirror_augment_prob=prob, mirror_augment_scenarios=scenarios))
+    plain = ParkformerPolicy(tiny_config(**fixed))
+    plain.load_state_dict(aug.state_dict())
+    for p in (aug, plain):
+        p._state_stats = (torch.tensor([0.2, 0.0, 0.1, 0.5]), torch.tensor([1.0, 2.0, 0.3, 0.5]))
+        p.train()
+    return aug, plain
+
+
+def test_mirror_augment_trains_on_the_mirror_image_of_the_chosen_scenarios_samples():
+    batch = synthetic_batch(4, seed=5)
+    batch["task"] = [TASK_DESCRIPTIONS["perpendicular"]] * 4
+    aug, plain = _augment_pair(1.0, ["perpendicular"])
+    loss_aug, _ = aug.forward(batch)
+    mirrored = mirror_batch(batch, *plain._state_stats)
+    mirrored["action"] = batch["action"] * torch.tensor([1.0, -1.0, 1.0])
+    loss_mirrored, _ = plain.forward(mirrored)
+    loss_plain, _ = plain.forward(batch)
+    torch.testing.assert_close(loss_aug, loss_mirrored)
+    assert not torch.allclose(loss_aug, loss_plain)
+    # Street samples are left as they are; so is everything outside training.
+    street = dict(batch, task=[TASK_DESCRIPTIONS["parallel"]] * 4)
+    torch.testing.assert_close(aug.forward(street)[0], plain.forward(street)[0])
+    aug.load_state_dict(plain.state_dict())  # the same batch-norm statistics
+    aug.eval()
+    plain.eval()
+    torch.testing.assert_close(aug.forward(batch)[0], plain.forward(batch)[0])
+
+
+def test_mirror_augment_names_what_it_is_missing():
+    aug, _ = _augment_pair(0.5, ["perpendicular"])
+    batch = synthetic_batch(2)
+    with pytest.raises(ValueError, match="'task' strings"):
+        aug.forward(batch)
+    aug._state_stats = None
+    with pytest.raises(ValueError, match="observation.state statistics"):
+        aug.forward(dict(batch, task=[TASK_DESCRIPTIONS["perpendicular"]] * 2))
+    with pytest.raises(ValueError, match="mirror_augment_prob must be in"):
+        tiny_config(mirror_augment_prob=1.5)
+    with pytest.raises(ValueError, match="mirror_augment_scenarios"):
+        tiny_config(mirror_augment_prob=0.5, mirror_augment_scenarios=["roundabout"])
+    with pytest.raises(ValueError, match="steer bins symmetric"):
+        ParkformerPolicy(tiny_config(steer_bins=[-1.0, 0.0, 0.5, 1.0], mirror_ensemble=True))

@@ -212,6 +212,7 @@ def main(argv: list[str] | None = None) -> int:
                 "training_budget": row.training_budget,
                 "test_time_rule": R.guard_rule_of(row.policy_path) if row.kind == "policy" else None,
                 "hand_made_inputs": R.hand_made_inputs_of(row.policy_path) if row.kind == "policy" else None,
+                "decoding": R.decoding_of(row.policy_path) if row.kind == "policy" else None,
                 "wall_time_s": wall,
                 "metrics": summary,
                 "videos": [video_runs[i] for i in vids],

@@ -396,6 +396,14 @@ def markdown_table(table: dict) -> str:
                 + "; ".join(f"{row}: `{inputs}`" for row, inputs in fed.items())
                 + "."
             )
+        decoded = {row: rs["decoding"] for row, rs in sc["rows"].items() if rs.get("decoding")}
+        if decoded:
+            lines.append("")
+            lines.append(
+                "Rows decoded otherwise than the paper's greedy arg-max of the network alone (`docs/policy.md`): "
+                + "; ".join(f"{row}: `{how}`" for row, how in decoded.items())
+                + "."
+            )
         lines.append("")
         lines.append("Per-slot success (successes / runs):")
         lines.append("")
