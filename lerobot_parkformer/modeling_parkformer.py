@@ -967,10 +967,11 @@ class ParkformerPolicy(PreTrainedPolicy):
             )
         return self.encode(paired_batch(batch, mirror_batch(batch, *self._state_stats)))[0]
 
-    def _mirror_augment(self, batch: dict[str, Tensor]) -> dict[str, Tensor]:
+    def _mirror_augment(self, batch: dict[str, Tensor]) -> tuple[dict[str, Tensor], Tensor]:
         """``mirror_augment_prob``: the batch with each sample of ``mirror_augment_scenarios`` replaced, with that
         probability, by its mirror image (:func:`~lerobot_parkformer.mirror.mirror_batch`, actions' steer
-        negated). Draws from torch's global generator, which lerobot-train seeds."""
+        negated), and the (B,) bool rows replaced. Draws from torch's global generator, which lerobot-train
+        seeds."""
         cfg = self.config
         if self._state_stats is None:
             raise ValueError(
@@ -988,7 +989,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         eligible = torch.tensor([t in wanted for t in tasks], dtype=torch.bool, device=device)
         rows = eligible & (torch.rand(len(tasks), device=device) < cfg.mirror_augment_prob)
         if not rows.any():
-            return batch
+            return batch, rows
         mirrored = mirror_batch(batch, *self._state_stats)
         mirrored[ACTION] = batch[ACTION] * torch.tensor([1.0, -1.0, 1.0], device=device)
         out = dict(batch)
@@ -996,7 +997,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             if isinstance(value, Tensor) and value is not batch[key]:
                 pick = rows.view(-1, *([1] * (value.ndim - 1)))
                 out[key] = torch.where(pick, value.to(batch[key].dtype), batch[key])
-        return out
+        return out, rows
 
     def arc_hazard(self, batch: dict[str, Tensor]) -> Tensor:
         """(B, 2) float {0, 1}: the guard's arc test (the expert's defaults) on the batch's raw pedestrian history,
@@ -1113,8 +1114,9 @@ class ParkformerPolicy(PreTrainedPolicy):
             raise ValueError(
                 f"'{ACTION}' must be (B, {cfg.n_future_steps}, 3) (action_delta_indices), got {tuple(actions.shape)}"
             )
+        mirrored = None
         if self.training and cfg.mirror_augment_prob > 0:
-            batch = self._mirror_augment(batch)
+            batch, mirrored = self._mirror_augment(batch)
             actions = batch[ACTION]
         memory, aux = self.encode(batch, with_future=True)
         tok = self.model.tokenizer
@@ -1130,6 +1132,8 @@ class ParkformerPolicy(PreTrainedPolicy):
         ctrl = (per_token * weight).sum() / weight.sum().clamp_min(1e-6)
         loss = ctrl
         info: dict[str, float] = {"ctrl_loss": ctrl.item()}
+        if mirrored is not None:  # logged so that a task filter matching nothing shows in the training log
+            info["mirrored"] = mirrored.float().mean().item()
         with torch.no_grad():
             pred = logits.masked_fill(~tok.allowed, float("-inf")).argmax(-1)
             info["token_acc"] = ((pred == target) & keep).sum().item() / max(int(keep.sum()), 1)

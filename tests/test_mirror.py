@@ -124,7 +124,8 @@ def test_mirror_augment_trains_on_the_mirror_image_of_the_chosen_scenarios_sampl
     batch = synthetic_batch(4, seed=5)
     batch["task"] = [TASK_DESCRIPTIONS["perpendicular"]] * 4
     aug, plain = _augment_pair(1.0, ["perpendicular"])
-    loss_aug, _ = aug.forward(batch)
+    loss_aug, info = aug.forward(batch)
+    assert info["mirrored"] == 1.0
     mirrored = mirror_batch(batch, *plain._state_stats)
     mirrored["action"] = batch["action"] * torch.tensor([1.0, -1.0, 1.0])
     loss_mirrored, _ = plain.forward(mirrored)
@@ -133,7 +134,9 @@ def test_mirror_augment_trains_on_the_mirror_image_of_the_chosen_scenarios_sampl
     assert not torch.allclose(loss_aug, loss_plain)
     # Street samples are left as they are; so is everything outside training.
     street = dict(batch, task=[TASK_DESCRIPTIONS["parallel"]] * 4)
-    torch.testing.assert_close(aug.forward(street)[0], plain.forward(street)[0])
+    loss_street, info = aug.forward(street)
+    assert info["mirrored"] == 0.0
+    torch.testing.assert_close(loss_street, plain.forward(street)[0])
     aug.load_state_dict(plain.state_dict())  # the same batch-norm statistics
     aug.eval()
     plain.eval()
