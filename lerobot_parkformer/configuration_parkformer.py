@@ -193,9 +193,14 @@ class ParkformerConfig(PreTrainedConfig):
     from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the
     steer bins of the mirror read reversed), so the decoded steering has no handedness. The lot and the car's
     kinematics are mirror-symmetric; the street (kerb on one side) is not, so there the mirror image is a world the
-    network has not seen. Costs a second row per sample in the encoder and decoder. Needs steer bins symmetric
+    network has not seen: only the samples of ``mirror_ensemble_scenarios`` are mirrored, the others are decoded
+    as without the ensemble. Costs a second row per sample in the encoder and decoder. Needs steer bins symmetric
     about 0 and the dataset's ``observation.state`` statistics. Applies to the decoded actions
     (``select_action``, ``predict_action_chunk``); ``explain`` and the probes read the network alone."""
+    mirror_ensemble_scenarios: list[str] = field(default_factory=lambda: ["perpendicular"])
+    """The scenarios (``gym_parking.env.TASK_DESCRIPTIONS`` keys, read from each sample's ``task``) whose samples
+    ``mirror_ensemble`` mirrors. With both scenarios no ``task`` is needed (session 44's row me, which mirrored the
+    street too and broke it there: SR 76.56 -> 17.97 %)."""
     pedestrian_guard: str = "none"
     """A test-time rule on top of the network, not in the paper (session 38; :mod:`lerobot_parkformer.guard`):
     "arc" runs the expert's pedestrian test on the car's own arc (its road-wheel angle, the gear the decoded action
@@ -395,12 +400,12 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError("arc_hazard_lr_scale scales the hazard map of arc_hazard_input, which is off")
         if not (math.isfinite(self.mirror_augment_prob) and 0.0 <= self.mirror_augment_prob <= 1.0):
             raise ValueError(f"mirror_augment_prob must be in [0, 1], got {self.mirror_augment_prob}")
-        unknown = sorted(set(self.mirror_augment_scenarios) - set(TASK_DESCRIPTIONS))
-        if unknown or not self.mirror_augment_scenarios:
-            raise ValueError(
-                f"mirror_augment_scenarios must be a non-empty subset of {sorted(TASK_DESCRIPTIONS)}, got "
-                f"{self.mirror_augment_scenarios}"
-            )
+        for name in ("mirror_augment_scenarios", "mirror_ensemble_scenarios"):
+            chosen = getattr(self, name)
+            if not chosen or set(chosen) - set(TASK_DESCRIPTIONS):
+                raise ValueError(
+                    f"{name} must be a non-empty subset of {sorted(TASK_DESCRIPTIONS)}, got {chosen}"
+                )
         if self.arc_hazard_input and not self.use_pedestrians:
             raise ValueError(
                 "arc_hazard_input=True needs use_pedestrians=True (it reads observation.pedestrians)"

@@ -20,6 +20,7 @@ from typing import Any
 import torch
 from torch import Tensor
 
+from gym_parking.env import TASK_DESCRIPTIONS
 from gym_parking.features import (
     CAMERA_KEYS,
     OBS_BEV,
@@ -84,6 +85,34 @@ def mirror_batch(batch: dict[str, Any], state_mean: Tensor, state_std: Tensor) -
     return out
 
 
+def scenario_rows(batch: dict[str, Any], scenarios: list[str], needed_by: str) -> Tensor:
+    """(B,) bool: the batch's samples whose ``task`` string is the task of one of ``scenarios``
+    (``gym_parking.env.TASK_DESCRIPTIONS`` keys).
+
+    Raises:
+        ValueError: the batch has no ``task`` list with one string per sample (``needed_by`` names the option).
+    """
+    n = batch[OBS_STATE].shape[0]
+    tasks = batch.get("task")
+    if not isinstance(tasks, (list, tuple)) or len(tasks) != n:
+        raise ValueError(
+            f"{needed_by} needs the batch's 'task' strings (one per sample) to find the samples of {scenarios}"
+        )
+    wanted = {TASK_DESCRIPTIONS[s] for s in scenarios}
+    return torch.tensor([t in wanted for t in tasks], dtype=torch.bool, device=batch[OBS_STATE].device)
+
+
+def where_rows(rows: Tensor, chosen: dict[str, Any], batch: dict[str, Any]) -> dict[str, Any]:
+    """``batch`` with the (B,) ``rows`` of every tensor that ``chosen`` holds anew (not the same object) taken from
+    ``chosen``; every other entry as in ``batch``."""
+    out = dict(batch)
+    for key, value in chosen.items():
+        if isinstance(value, Tensor) and value is not batch.get(key):
+            pick = rows.view(-1, *([1] * (value.ndim - 1)))
+            out[key] = torch.where(pick, value.to(batch[key].dtype), batch[key])
+    return out
+
+
 def paired_batch(batch: dict[str, Any], mirrored: dict[str, Any]) -> dict[str, Any]:
     """``batch`` (B rows) followed by ``mirrored`` (B rows): tensors concatenated on dim 0, lists joined."""
     out: dict[str, Any] = {}
@@ -95,6 +124,13 @@ def paired_batch(batch: dict[str, Any], mirrored: dict[str, Any]) -> dict[str, A
         else:
             out[key] = value
     return out
+
+
+def row_permutations(perm: Tensor, rows: Tensor) -> Tensor:
+    """(B, vocab) long: ``perm`` (vocab,) on the (B,) ``rows``, the identity on the others (samples paired with
+    themselves rather than with their mirror image)."""
+    identity = torch.arange(perm.numel(), device=perm.device)
+    return torch.where(rows[:, None].to(perm.device), perm[None], identity[None])
 
 
 def mirror_token_permutation(tokenizer: ControlTokenizer) -> Tensor:

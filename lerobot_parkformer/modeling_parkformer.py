@@ -60,7 +60,14 @@ from .lss import (
     LiftSplat,
     select_rig,
 )
-from .mirror import mirror_batch, mirror_token_permutation, paired_batch
+from .mirror import (
+    mirror_batch,
+    mirror_token_permutation,
+    paired_batch,
+    row_permutations,
+    scenario_rows,
+    where_rows,
+)
 from .pedestrian import PedestrianPredictor, trajectory_loss
 from .tokenizer import ControlTokenizer
 
@@ -313,11 +320,11 @@ class ControlDecoder(nn.Module):
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
 
-        ``mirror_perm`` (vocab,) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed by
-        their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
-        Each token is chosen from the mixture (mean) of the two rows' distributions, the mirror row's read through
-        the permutation (its steer bins reversed), and fed back to the mirror row permuted; every other option
-        below then applies to the mixture.
+        ``mirror_perm`` (B, vocab) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed
+        by their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
+        Each token is chosen from the mixture (mean) of the two rows' distributions, the second row's read through
+        its row of the permutation (steer bins reversed; the identity where a sample is paired with itself), and
+        fed back to the second row permuted; every other option below then applies to the mixture.
 
         ``go_first`` (B,) bool with ``go_first_ids`` (vocab,) bool: rows whose first token (the next pedal) is the
         arg-max among ``go_first_ids`` (the throttle bins: the pedestrian guard's resume); the later tokens of those
@@ -346,7 +353,7 @@ class ControlDecoder(nn.Module):
             if mirror_perm is not None:
                 # log of the mean of the two distributions, in the observation's frame (B, vocab)
                 logp = torch.log_softmax(logits, dim=-1)
-                logits = torch.logaddexp(logp[:b], logp[b:][:, mirror_perm]) - math.log(2.0)
+                logits = torch.logaddexp(logp[:b], logp[b:].gather(1, mirror_perm)) - math.log(2.0)
             if sample:
                 probs = torch.softmax(logits / temperature, dim=-1)
                 tok = torch.multinomial(probs, 1, generator=generator)[:, 0]
@@ -365,7 +372,9 @@ class ControlDecoder(nn.Module):
                 forced = logits.masked_fill(~go_first_ids, float("-inf")).argmax(dim=-1)
                 tok = torch.where(go_first.to(tok.device), forced, tok)
             out.append(tok)
-            tok_in = tok if mirror_perm is None else torch.cat([tok, mirror_perm[tok]])
+            tok_in = (
+                tok if mirror_perm is None else torch.cat([tok, mirror_perm.gather(1, tok[:, None])[:, 0]])
+            )
         return torch.stack(out, dim=1)
 
 
@@ -561,14 +570,15 @@ class ParkformerModel(nn.Module):
         generator: torch.Generator | None = None,
         sample_first: Tensor | None = None,
         go_first: Tensor | None = None,
-        mirrored: bool = False,
+        mirror_rows: Tensor | None = None,
     ) -> Tensor:
         """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed.
 
         ``sample_first`` (B,) bool: rows whose first pedal is sampled (``decoding="sample_standing"``).
         ``go_first`` (B,) bool: rows whose first pedal is the arg-max throttle bin (the guard's resume).
-        ``mirrored``: the memory is (2B, N, D), the batch followed by its mirror image (``mirror_ensemble``);
-        each token comes from the mixture of the two (:meth:`ControlDecoder.generate`).
+        ``mirror_rows`` (B,) bool (``mirror_ensemble``): the memory is (2B, N, D), the batch followed by the mirror
+        image of these rows and by the other rows themselves; each token comes from the mixture of the two
+        (:meth:`ControlDecoder.generate`).
         """
         tok = self.tokenizer
         ids = self.decoder.generate(
@@ -583,7 +593,9 @@ class ParkformerModel(nn.Module):
             sample_first=sample_first,
             go_first=go_first,
             go_first_ids=self.go_ids,
-            mirror_perm=mirror_token_permutation(tok).to(memory.device) if mirrored else None,
+            mirror_perm=None
+            if mirror_rows is None
+            else row_permutations(mirror_token_permutation(tok).to(memory.device), mirror_rows),
         )
         return tok.decode(ids)
 
@@ -799,29 +811,29 @@ class ParkformerPolicy(PreTrainedPolicy):
         """All predicted steps: (B, n_future_steps, 3) in env units."""
         self.eval()
         self._check_batch(batch)
-        memory = self._action_memory(batch)
+        memory, mirror_rows = self._action_memory(batch)
         return self.model.generate(
             memory,
             self.config.n_future_steps,
             kwargs.get("generator"),
             self._sample_first(batch),
-            mirrored=self.config.mirror_ensemble,
+            mirror_rows=mirror_rows,
         )
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
         """The next control (B, 3). Predicts every ``n_action_steps`` calls; only the needed steps are decoded."""
         self.eval()
-        memory = None
+        memory, mirror_rows = None, None
         if not self._action_queue:
             self._check_batch(batch)
-            memory = self._action_memory(batch)
+            memory, mirror_rows = self._action_memory(batch)
             actions = self.model.generate(
                 memory,
                 self.config.n_action_steps,
                 kwargs.get("generator"),
                 self._sample_first(batch),
-                mirrored=self.config.mirror_ensemble,
+                mirror_rows=mirror_rows,
             )
             self._action_queue.extend(actions.transpose(0, 1))
         action = self._action_queue.popleft()
@@ -830,11 +842,17 @@ class ParkformerPolicy(PreTrainedPolicy):
             action, held = self.guard(batch, action)
             if self.config.pedestrian_guard == "arc_resume":
                 # n_action_steps is 1 here (the config checks it), so memory is this step's.
-                action = self._guard_resume(batch, memory, action, held, kwargs.get("generator"))
+                action = self._guard_resume(batch, memory, action, held, kwargs.get("generator"), mirror_rows)
         return action
 
     def _guard_resume(
-        self, batch: dict[str, Tensor], memory: Tensor, action: Tensor, held: Tensor, generator: Any
+        self,
+        batch: dict[str, Tensor],
+        memory: Tensor,
+        action: Tensor,
+        held: Tensor,
+        generator: Any,
+        mirror_rows: Tensor | None = None,
     ) -> Tensor:
         """``pedestrian_guard="arc_resume"``: pull a car the guard has stopped away again (B, 3) -> (B, 3).
 
@@ -862,7 +880,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         if resume.any():
             sample_first = self._sample_first(batch)
             forced = self.model.generate(
-                memory, 1, generator, sample_first, go_first=resume, mirrored=cfg.mirror_ensemble
+                memory, 1, generator, sample_first, go_first=resume, mirror_rows=mirror_rows
             )[:, 0]
             forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
             if cfg.pedestrian_guard_pullaway_check_m > 0:
@@ -955,17 +973,26 @@ class ParkformerPolicy(PreTrainedPolicy):
         hazard = self.arc_hazard(batch) if self.config.arc_hazard_input else None
         return self.model.encode(batch, with_future=with_future, arc_hazard=hazard)
 
-    def _action_memory(self, batch: dict[str, Tensor]) -> Tensor:
-        """The memory the actions are decoded from: (B, N, D), or with ``mirror_ensemble`` (2B, N, D), the batch
-        followed by its mirror image (:mod:`lerobot_parkformer.mirror`)."""
-        if not self.config.mirror_ensemble:
-            return self.encode(batch)[0]
+    def _action_memory(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor | None]:
+        """The memory the actions are decoded from, and the rows the mirror ensemble mirrors: (B, N, D) and None,
+        or with ``mirror_ensemble`` (2B, N, D), the batch followed by the mirror image of its samples of
+        ``mirror_ensemble_scenarios`` and by its other samples themselves (:mod:`lerobot_parkformer.mirror`), and
+        those rows (B,) bool."""
+        cfg = self.config
+        if not cfg.mirror_ensemble:
+            return self.encode(batch)[0], None
         if self._state_stats is None:
             raise ValueError(
                 "mirror_ensemble needs the dataset's observation.state statistics to mirror the normalized "
                 "steer angle; build the policy with dataset_stats or load it from a local checkpoint folder"
             )
-        return self.encode(paired_batch(batch, mirror_batch(batch, *self._state_stats)))[0]
+        mirrored = mirror_batch(batch, *self._state_stats)
+        if set(cfg.mirror_ensemble_scenarios) == set(TASK_DESCRIPTIONS):
+            rows = torch.ones(batch[OBS_STATE].shape[0], dtype=torch.bool, device=batch[OBS_STATE].device)
+        else:
+            rows = scenario_rows(batch, cfg.mirror_ensemble_scenarios, "mirror_ensemble")
+            mirrored = where_rows(rows, mirrored, batch)
+        return self.encode(paired_batch(batch, mirrored))[0], rows
 
     def _mirror_augment(self, batch: dict[str, Tensor]) -> tuple[dict[str, Tensor], Tensor]:
         """``mirror_augment_prob``: the batch with each sample of ``mirror_augment_scenarios`` replaced, with that
@@ -978,26 +1005,13 @@ class ParkformerPolicy(PreTrainedPolicy):
                 "mirror_augment_prob > 0 needs the dataset's observation.state statistics to mirror the "
                 "normalized steer angle (lerobot-train passes them, except on --resume: restart the run instead)"
             )
-        tasks = batch.get("task")
-        if not isinstance(tasks, (list, tuple)) or len(tasks) != batch[ACTION].shape[0]:
-            raise ValueError(
-                "mirror_augment_prob > 0 needs the batch's 'task' strings (one per sample) to find the samples "
-                f"of {cfg.mirror_augment_scenarios}"
-            )
-        wanted = {TASK_DESCRIPTIONS[s] for s in cfg.mirror_augment_scenarios}
-        device = batch[ACTION].device
-        eligible = torch.tensor([t in wanted for t in tasks], dtype=torch.bool, device=device)
-        rows = eligible & (torch.rand(len(tasks), device=device) < cfg.mirror_augment_prob)
+        eligible = scenario_rows(batch, cfg.mirror_augment_scenarios, "mirror_augment_prob > 0")
+        rows = eligible & (torch.rand(eligible.shape[0], device=eligible.device) < cfg.mirror_augment_prob)
         if not rows.any():
             return batch, rows
         mirrored = mirror_batch(batch, *self._state_stats)
-        mirrored[ACTION] = batch[ACTION] * torch.tensor([1.0, -1.0, 1.0], device=device)
-        out = dict(batch)
-        for key, value in mirrored.items():
-            if isinstance(value, Tensor) and value is not batch[key]:
-                pick = rows.view(-1, *([1] * (value.ndim - 1)))
-                out[key] = torch.where(pick, value.to(batch[key].dtype), batch[key])
-        return out, rows
+        mirrored[ACTION] = batch[ACTION] * torch.tensor([1.0, -1.0, 1.0], device=batch[ACTION].device)
+        return where_rows(rows, mirrored, batch), rows
 
     def arc_hazard(self, batch: dict[str, Tensor]) -> Tensor:
         """(B, 2) float {0, 1}: the guard's arc test (the expert's defaults) on the batch's raw pedestrian history,

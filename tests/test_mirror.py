@@ -70,9 +70,9 @@ def test_mirror_token_permutation_reverses_the_steer_bins_only():
         mirror_token_permutation(lopsided)
 
 
-def _policy(mirror: bool, perception: str) -> ParkformerPolicy:
+def _policy(mirror: bool, perception: str, **overrides) -> ParkformerPolicy:
     torch.manual_seed(0)
-    cfg = tiny_config(perception=perception, n_action_steps=1, mirror_ensemble=mirror)
+    cfg = tiny_config(perception=perception, n_action_steps=1, mirror_ensemble=mirror, **overrides)
     policy = ParkformerPolicy(cfg)
     policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
     return policy.eval()
@@ -81,6 +81,7 @@ def _policy(mirror: bool, perception: str) -> ParkformerPolicy:
 @pytest.mark.parametrize("perception", ["bev_gt", "cameras"])
 def test_mirror_ensemble_steers_the_mirror_image_exactly_the_other_way(perception):
     obs = observation(synthetic_batch(6, seed=3))
+    obs["task"] = [TASK_DESCRIPTIONS["perpendicular"]] * 6
     mirrored = mirror_batch(obs, torch.zeros(4), torch.ones(4))
     flip = torch.tensor([1.0, -1.0, 1.0])
     ensemble = _policy(True, perception)
@@ -98,6 +99,30 @@ def test_mirror_ensemble_steers_the_mirror_image_exactly_the_other_way(perceptio
     plain.reset()
     a = plain.predict_action_chunk(obs)
     assert not torch.allclose(plain.predict_action_chunk(mirrored), a * flip)
+
+
+def test_mirror_ensemble_decodes_the_other_scenarios_samples_as_the_network_alone():
+    obs = observation(synthetic_batch(6, seed=4))
+    lot, street = TASK_DESCRIPTIONS["perpendicular"], TASK_DESCRIPTIONS["parallel"]
+    obs["task"] = [lot, street, street, lot, street, lot]
+    is_street = torch.tensor([t == street for t in obs["task"]])
+    ensemble, plain = _policy(True, "bev_gt"), _policy(False, "bev_gt")
+    plain.load_state_dict(ensemble.state_dict())
+    got, alone = ensemble.predict_action_chunk(obs), plain.predict_action_chunk(obs)
+    torch.testing.assert_close(got[is_street], alone[is_street])
+    assert not torch.allclose(got[~is_street], alone[~is_street])
+    # The lot rows stay exactly equivariant.
+    mirrored = mirror_batch(obs, torch.zeros(4), torch.ones(4))
+    flip = torch.tensor([1.0, -1.0, 1.0])
+    torch.testing.assert_close(ensemble.predict_action_chunk(mirrored)[~is_street], got[~is_street] * flip)
+    # With both scenarios chosen no task is needed; with one it is, and the error says so.
+    both = _policy(True, "bev_gt", mirror_ensemble_scenarios=["perpendicular", "parallel"])
+    untasked = {k: v for k, v in obs.items() if k != "task"}
+    assert both.predict_action_chunk(untasked).shape == got.shape
+    with pytest.raises(ValueError, match="mirror_ensemble needs the batch's 'task' strings"):
+        ensemble.predict_action_chunk(untasked)
+    with pytest.raises(ValueError, match="mirror_ensemble_scenarios must be a non-empty subset"):
+        tiny_config(mirror_ensemble_scenarios=[])
 
 
 def test_mirror_ensemble_refuses_a_policy_without_state_statistics():
