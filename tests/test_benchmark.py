@@ -392,7 +392,14 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
         tiny_checkpoint, tmp_path / "mirrored", mirror_ensemble=True, decoding="pedal_mass"
     )
     how = decoding_of(mirrored)
-    assert how == "decoding='pedal_mass', mirror_ensemble=True"
+    assert how == "decoding='pedal_mass', mirror_ensemble=True on perpendicular"
+    both = _checkpoint_with(
+        tiny_checkpoint,
+        tmp_path / "both",
+        mirror_ensemble=True,
+        mirror_ensemble_scenarios=["perpendicular", "parallel"],
+    )
+    assert decoding_of(both) == "mirror_ensemble=True on perpendicular+parallel"
     assert decoding_of(guarded) is None and guard_rule_of(mirrored) is None
     table = _table({name: M.summarize(episodes) for name in ("pf", "pf_guard", "pf_hz", "pf_me")})
     rows = table["scenarios"]["perpendicular"]["rows"]

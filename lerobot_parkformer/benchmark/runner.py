@@ -569,7 +569,8 @@ def hand_made_inputs_of(policy_path: str | Path) -> str | None:
 
 def decoding_of(policy_path: str | Path) -> str | None:
     """How a checkpoint's ``config.json`` decodes its tokens where that is not the paper's greedy arg-max of the
-    network alone, as text (e.g. ``"mirror_ensemble=True"`` or ``"decoding='pedal_mass'"``); None otherwise.
+    network alone, as text (e.g. ``"mirror_ensemble=True on perpendicular"`` or ``"decoding='pedal_mass'"``);
+    None otherwise.
 
     A table marks such a row: the network is ParkFormer's, the decoding is not the paper's."""
     cfg = json.loads((Path(policy_path) / "config.json").read_text())
@@ -577,7 +578,8 @@ def decoding_of(policy_path: str | Path) -> str | None:
     if (cfg.get("decoding") or "greedy") != "greedy":
         parts.append(f"decoding={cfg['decoding']!r}")
     if cfg.get("mirror_ensemble"):
-        parts.append("mirror_ensemble=True")
+        scenarios = cfg.get("mirror_ensemble_scenarios") or ["perpendicular"]  # the option's default
+        parts.append(f"mirror_ensemble=True on {'+'.join(scenarios)}")
     return ", ".join(parts) or None
 
 
