@@ -332,6 +332,24 @@ def _json_default(o: Any) -> Any:
     raise TypeError(f"not JSON serializable: {type(o)}")
 
 
+ROW_LABELS: tuple[tuple[str, str], ...] = (
+    (
+        "test_time_rule",
+        "Rows with a test-time rule on top of the network (not the paper's end-to-end policy; `docs/policy.md`)",
+    ),
+    (
+        "hand_made_inputs",
+        "Rows whose network has a hand-made input the paper does not have (`docs/policy.md`)",
+    ),
+    (
+        "decoding",
+        "Rows decoded otherwise than the paper's greedy arg-max of the network alone (`docs/policy.md`)",
+    ),
+)
+"""Row-record keys that mark a row as more than the paper's network decoded greedily, and the sentence that
+introduces them under a table."""
+
+
 def markdown_table(table: dict) -> str:
     """The table as Markdown: one block per scenario (as the paper's Table I), then the per-slot success."""
     lines: list[str] = []
@@ -381,29 +399,14 @@ def markdown_table(table: dict) -> str:
                 f"{_fmt_mean(s['APT_s'], 1)} | {_fmt_ms(lat['median'])}{bs} | "
                 f"{rs.get('checkpoint') or '-'} | {rs.get('training_budget') or '-'} |"
             )
-        ruled = {row: rs["test_time_rule"] for row, rs in sc["rows"].items() if rs.get("test_time_rule")}
-        if ruled:
-            lines.append("")
-            lines.append(
-                "Rows with a test-time rule on top of the network (not the paper's end-to-end policy; "
-                "`docs/policy.md`): " + "; ".join(f"{row}: `{rule}`" for row, rule in ruled.items()) + "."
-            )
-        fed = {row: rs["hand_made_inputs"] for row, rs in sc["rows"].items() if rs.get("hand_made_inputs")}
-        if fed:
-            lines.append("")
-            lines.append(
-                "Rows whose network has a hand-made input the paper does not have (`docs/policy.md`): "
-                + "; ".join(f"{row}: `{inputs}`" for row, inputs in fed.items())
-                + "."
-            )
-        decoded = {row: rs["decoding"] for row, rs in sc["rows"].items() if rs.get("decoding")}
-        if decoded:
-            lines.append("")
-            lines.append(
-                "Rows decoded otherwise than the paper's greedy arg-max of the network alone (`docs/policy.md`): "
-                + "; ".join(f"{row}: `{how}`" for row, how in decoded.items())
-                + "."
-            )
+        # Rows that are not the paper's end-to-end policy decoded greedily say so under the table.
+        for key, sentence in ROW_LABELS:
+            labelled = {row: rs[key] for row, rs in sc["rows"].items() if rs.get(key)}
+            if labelled:
+                lines.append("")
+                lines.append(
+                    sentence + ": " + "; ".join(f"{row}: `{what}`" for row, what in labelled.items()) + "."
+                )
         lines.append("")
         lines.append("Per-slot success (successes / runs):")
         lines.append("")

@@ -11,7 +11,6 @@ difference, and PE the same way.
 from __future__ import annotations
 
 import argparse
-import gzip
 import json
 import math
 
@@ -19,12 +18,12 @@ import numpy as np
 
 
 def load(path: str) -> dict[int, dict]:
-    opener = gzip.open if path.endswith(".gz") else open
-    with opener(path, "rt") as f:
-        table = json.load(f)
-    (scenario,) = table["scenarios"].values()
-    (row,) = scenario["rows"].values()
-    return {r["seed"]: r for r in row["runs"]}
+    """The one row of a benchmark table (one scenario), as {seed: run record}."""
+    from lerobot_parkformer.benchmark.compare import load_row
+
+    _, scenarios = load_row(path)
+    (entry,) = scenarios.values()
+    return {r["seed"]: r for r in entry["row"]["runs"]}
 
 
 def signed_error_deg(run: dict) -> float:
