@@ -595,9 +595,16 @@ class ParkformerModel(nn.Module):
             go_first_ids=self.go_ids,
             mirror_perm=None
             if mirror_rows is None
-            else row_permutations(mirror_token_permutation(tok).to(memory.device), mirror_rows),
+            else row_permutations(self._mirror_perm(memory.device), mirror_rows),
         )
         return tok.decode(ids)
+
+    def _mirror_perm(self, device: torch.device) -> Tensor:
+        """:func:`~lerobot_parkformer.mirror.mirror_token_permutation` of the tokenizer, computed once (the
+        vocabulary is fixed at construction), on ``device``."""
+        if getattr(self, "_mirror_perm_cache", None) is None:
+            self._mirror_perm_cache = mirror_token_permutation(self.tokenizer)
+        return self._mirror_perm_cache.to(device)
 
     @torch.no_grad()
     def first_pedal_distribution(self, memory: Tensor) -> Tensor:
@@ -986,12 +993,14 @@ class ParkformerPolicy(PreTrainedPolicy):
                 "mirror_ensemble needs the dataset's observation.state statistics to mirror the normalized "
                 "steer angle; build the policy with dataset_stats or load it from a local checkpoint folder"
             )
-        mirrored = mirror_batch(batch, *self._state_stats)
         if set(cfg.mirror_ensemble_scenarios) == set(TASK_DESCRIPTIONS):
             rows = torch.ones(batch[OBS_STATE].shape[0], dtype=torch.bool, device=batch[OBS_STATE].device)
+            mirrored = mirror_batch(batch, *self._state_stats)
         else:
             rows = scenario_rows(batch, cfg.mirror_ensemble_scenarios, "mirror_ensemble")
-            mirrored = where_rows(rows, mirrored, batch)
+            if not rows.any():  # nothing to mirror (a street batch): the network alone, at its own cost
+                return self.encode(batch)[0], None
+            mirrored = where_rows(rows, mirror_batch(batch, *self._state_stats), batch)
         return self.encode(paired_batch(batch, mirrored))[0], rows
 
     def _mirror_augment(self, batch: dict[str, Tensor]) -> tuple[dict[str, Tensor], Tensor]:
