@@ -23,7 +23,7 @@ from gym_parking.rig import CAMERA_NAMES, BevSpec
 PERCEPTIONS = ("cameras", "bev_gt")
 GOAL_FUSIONS = ("cross_attention", "concat")
 BACKBONES = ("compact", "efficientnet_b0", "efficientnet_b2", "efficientnet_b4")
-DECODINGS = ("greedy", "sample", "pedal_mass", "sample_standing")
+DECODINGS = ("greedy", "sample", "pedal_mass", "sample_standing", "steer_mean")
 PEDESTRIAN_GUARDS = ("none", "arc", "arc_resume")
 """Values of ``ParkformerConfig.pedestrian_guard``: off, the expert's arc test, or the arc test with a resume
 (:mod:`lerobot_parkformer.guard`)."""
@@ -186,7 +186,10 @@ class ParkformerConfig(PreTrainedConfig):
     arg-max brakes even when most of the mass says pull away; docs/policy.md "Decoding") or "sample_standing"
     (greedy, except that a standing car's next pedal, the first token, is sampled with ``temperature``: where a
     greedy policy stands for good with a pull-away probability below one half, this one leaves with that
-    probability each step, and it decodes a moving car exactly as greedy does; session 35, not the default)."""
+    probability each step, and it decodes a moving car exactly as greedy does; session 35, not the default) or
+    "steer_mean" (greedy, except that each steer token is the bin nearest the expected steer of its distribution:
+    the arg-max's pick among the fine near-zero steer bins carries a handedness that the distribution's mean has
+    less of; session 45, not the default)."""
     temperature: float = 1.0
     mirror_ensemble: bool = False
     """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token

@@ -317,8 +317,15 @@ class ControlDecoder(nn.Module):
         go_first: Tensor | None = None,
         go_first_ids: Tensor | None = None,
         mirror_perm: Tensor | None = None,
+        steer_values: Tensor | None = None,
+        steer_offset: int = 0,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
+
+        ``steer_values`` (n_steer,) float with ``steer_offset`` (the id of its first bin), greedy only
+        (``decoding="steer_mean"``): at every steer position (1, 4, 7, ...) the token is the bin nearest the
+        distribution's expected steer instead of its arg-max; pedal and reverse stay arg-max. The expected value
+        of a mirror-symmetric distribution is 0, whatever the bins' tie-break; its arg-max need not be.
 
         ``mirror_perm`` (B, vocab) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed
         by their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
@@ -362,6 +369,11 @@ class ControlDecoder(nn.Module):
                 tok_go = logits.masked_fill(~go_ids, float("-inf")).argmax(dim=-1)
                 tok_stop = logits.masked_fill(go_ids, float("-inf")).argmax(dim=-1)
                 tok = torch.where(go, tok_go, tok_stop)
+            elif steer_values is not None and s % 3 == 1:
+                n_st = steer_values.shape[0]
+                probs = torch.softmax(logits[:, steer_offset : steer_offset + n_st], dim=-1)
+                mean = probs @ steer_values  # (B,) expected steer, fraction of full lock
+                tok = (mean[:, None] - steer_values).abs().argmin(dim=-1) + steer_offset
             else:
                 tok = logits.argmax(dim=-1)
                 if sample_first is not None and s == 0 and sample_first.any():
@@ -596,6 +608,8 @@ class ParkformerModel(nn.Module):
             mirror_perm=None
             if mirror_rows is None
             else row_permutations(self._mirror_perm(memory.device), mirror_rows),
+            steer_values=tok.axis_values(1) if self.config.decoding == "steer_mean" else None,
+            steer_offset=tok.id_range(1)[0],
         )
         return tok.decode(ids)
 

@@ -79,6 +79,56 @@ def test_pedal_mass_decoding_picks_the_pedal_group_by_its_summed_probability():
     torch.testing.assert_close(first[same], greedy[same])
 
 
+def test_steer_mean_decoding_takes_the_bin_nearest_the_expected_steer():
+    policy = _policy().eval()
+    obs = observation(synthetic_batch(8, seed=4))
+    model, tok = policy.model, policy.model.tokenizer
+    greedy = policy.predict_action_chunk(obs)
+    policy.config.decoding = "steer_mean"
+    chunk = policy.predict_action_chunk(obs)
+    _in_bins(chunk, policy.config.action_bins)
+    # The first pedal is greedy's; the first steer is the bin nearest the expected value of its distribution.
+    torch.testing.assert_close(chunk[:, 0, 0], greedy[:, 0, 0])
+    memory, _ = model.encode(obs)
+    bos = torch.full((8, 1), tok.bos_id, dtype=torch.long)
+    pedal = model.decoder(bos, memory)[:, 0].masked_fill(~tok.allowed[0], float("-inf")).argmax(-1, keepdim=True)
+    lo, hi = tok.id_range(1)
+    probs = torch.softmax(model.decoder(torch.cat([bos, pedal], 1), memory)[:, 1, lo:hi], dim=-1)
+    values = tok.axis_values(1)
+    expected = probs @ values
+    nearest = values[(expected[:, None] - values).abs().argmin(-1)]
+    torch.testing.assert_close(chunk[:, 0, 1], nearest)
+
+
+def test_steer_mean_decoding_of_a_symmetric_distribution_steers_straight():
+    """A head whose steer distribution is two equal peaks at +-v: arg-max picks one side, the mean neither."""
+    policy = _policy().eval()
+    model, tok = policy.model, policy.model.tokenizer
+    lo, hi = tok.id_range(1)
+    values = tok.axis_values(1)
+    assert torch.equal(values, -values.flip(0))  # the default bins are symmetric about 0
+    bias = torch.zeros(tok.vocab_size)
+    k = 2  # the peaks: the second bin from either end
+    bias[lo + k] = bias[hi - 1 - k] = 8.0
+    with torch.no_grad():
+        model.decoder.head.weight.zero_()
+        model.decoder.head.bias.copy_(bias)
+    obs = observation(synthetic_batch(2))
+    assert (policy.predict_action_chunk(obs)[..., 1] == values[k]).all()  # greedy: the first of the tied peaks
+    policy.config.decoding = "steer_mean"
+    steer = policy.predict_action_chunk(obs)[..., 1]
+    zero = values[values.abs().argmin()]
+    assert (steer == zero).all()
+    # One peak higher: the mean leans to it, between the peaks, not at the peak itself.
+    bias[hi - 1 - k] = 9.0
+    with torch.no_grad():
+        model.decoder.head.bias.copy_(bias)
+    steer = policy.predict_action_chunk(obs)[..., 1]
+    p = torch.softmax(bias[lo:hi], dim=-1)
+    torch.testing.assert_close(steer, values[((p @ values) - values).abs().argmin()].expand_as(steer))
+    assert (steer > 0).all() and (steer < values[hi - lo - 1 - k]).all()
+
+
 def test_sample_standing_decoding_samples_only_a_standing_cars_first_pedal():
     policy = _policy().eval()
     obs = observation(synthetic_batch(16, seed=5))
