@@ -191,6 +191,12 @@ class ParkformerConfig(PreTrainedConfig):
     the arg-max's pick among the fine near-zero steer bins carries a handedness that the distribution's mean has
     less of; session 45, not the default)."""
     temperature: float = 1.0
+    steer_mean_window: float | None = None
+    """``decoding="steer_mean"`` only: None takes the mean over every steer bin; a value (fraction of full lock)
+    takes it over the bins within that distance of the arg-max bin. At a standstill before a shift the steer
+    distribution has two peaks, the lock held and the opposite lock the next move needs; their mean is a steer
+    that neither asks for, and the car stands there until the timeout (session 45). The window keeps the mean
+    inside the arg-max's peak, where the handedness lives (a few of the fine bins near 0)."""
     mirror_ensemble: bool = False
     """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token
     from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the
@@ -333,6 +339,8 @@ class ParkformerConfig(PreTrainedConfig):
         ):
             if value not in allowed:
                 raise ValueError(f"ParkformerConfig.{name} must be one of {allowed}, got {value!r}")
+        if self.steer_mean_window is not None and not self.steer_mean_window > 0:
+            raise ValueError(f"steer_mean_window must be > 0 (fraction of full lock), got {self.steer_mean_window}")
         if not 1 <= self.n_action_steps <= self.n_future_steps:
             raise ValueError(
                 f"n_action_steps must be in [1, n_future_steps={self.n_future_steps}], got {self.n_action_steps}"

@@ -319,13 +319,17 @@ class ControlDecoder(nn.Module):
         mirror_perm: Tensor | None = None,
         steer_values: Tensor | None = None,
         steer_offset: int = 0,
+        steer_window: float | None = None,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
 
         ``steer_values`` (n_steer,) float with ``steer_offset`` (the id of its first bin), greedy only
         (``decoding="steer_mean"``): at every steer position (1, 4, 7, ...) the token is the bin nearest the
         distribution's expected steer instead of its arg-max; pedal and reverse stay arg-max. The expected value
-        of a mirror-symmetric distribution is 0, whatever the bins' tie-break; its arg-max need not be.
+        of a mirror-symmetric distribution is 0, whatever the bins' tie-break; its arg-max need not be. With
+        ``steer_window`` (fraction of full lock) the mean is taken over the bins within that distance of the
+        arg-max bin only: the mean of a two-peaked distribution (keep this lock or swing to the other) lies between
+        the peaks, a steer neither choice asks for; the windowed mean stays in the arg-max's peak.
 
         ``mirror_perm`` (B, vocab) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed
         by their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
@@ -371,7 +375,12 @@ class ControlDecoder(nn.Module):
                 tok = torch.where(go, tok_go, tok_stop)
             elif steer_values is not None and s % 3 == 1:
                 n_st = steer_values.shape[0]
-                probs = torch.softmax(logits[:, steer_offset : steer_offset + n_st], dim=-1)
+                steer_logits = logits[:, steer_offset : steer_offset + n_st]
+                if steer_window is not None:
+                    peak = steer_values[steer_logits.argmax(dim=-1)]  # (B,)
+                    far = (steer_values - peak[:, None]).abs() > steer_window  # (B, n_steer)
+                    steer_logits = steer_logits.masked_fill(far, float("-inf"))
+                probs = torch.softmax(steer_logits, dim=-1)
                 mean = probs @ steer_values  # (B,) expected steer, fraction of full lock
                 tok = (mean[:, None] - steer_values).abs().argmin(dim=-1) + steer_offset
             else:
@@ -610,6 +619,7 @@ class ParkformerModel(nn.Module):
             else row_permutations(self._mirror_perm(memory.device), mirror_rows),
             steer_values=tok.axis_values(1) if self.config.decoding == "steer_mean" else None,
             steer_offset=tok.id_range(1)[0],
+            steer_window=self.config.steer_mean_window,
         )
         return tok.decode(ids)
 

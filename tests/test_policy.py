@@ -127,6 +127,24 @@ def test_steer_mean_decoding_of_a_symmetric_distribution_steers_straight():
     p = torch.softmax(bias[lo:hi], dim=-1)
     torch.testing.assert_close(steer, values[((p @ values) - values).abs().argmin()].expand_as(steer))
     assert (steer > 0).all() and (steer < values[hi - lo - 1 - k]).all()
+    # A window narrower than the peaks' distance: the mean of the arg-max's peak alone, which is the peak.
+    policy.config.steer_mean_window = 0.5
+    assert (policy.predict_action_chunk(obs)[..., 1] == values[hi - lo - 1 - k]).all()
+    # Spread that peak over its neighbours, lopsided: the windowed mean leans inside the peak, to the heavier side.
+    bias[hi - 1 - k] = 9.0
+    bias[hi - 2 - k] = 8.5
+    with torch.no_grad():
+        model.decoder.head.bias.copy_(bias)
+    steer = policy.predict_action_chunk(obs)[..., 1]
+    near = (values - values[hi - lo - 1 - k]).abs() <= 0.5
+    p = torch.softmax(bias[lo:hi].masked_fill(~near, float("-inf")), dim=-1)
+    torch.testing.assert_close(steer, values[((p @ values) - values).abs().argmin()].expand_as(steer))
+    assert (steer > values[hi - lo - 3 - k]).all()
+
+
+def test_steer_mean_window_must_be_positive():
+    with pytest.raises(ValueError, match="steer_mean_window"):
+        tiny_config(steer_mean_window=0.0)
 
 
 def test_sample_standing_decoding_samples_only_a_standing_cars_first_pedal():
