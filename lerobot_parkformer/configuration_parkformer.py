@@ -197,6 +197,11 @@ class ParkformerConfig(PreTrainedConfig):
     distribution has two peaks, the lock held and the opposite lock the next move needs; their mean is a steer
     that neither asks for, and the car stands there until the timeout (session 45). The window keeps the mean
     inside the arg-max's peak, where the handedness lives (a few of the fine bins near 0)."""
+    steer_mean_when_standing: bool = True
+    """``decoding="steer_mean"`` only: False decodes a standing car's steer (|speed| below ``standstill_speed``) by
+    its arg-max and only a moving car's by its mean. The two-peaked steer before a shift (above) is a standing
+    car's; the policy then reads the raw speed, from the checkpoint's saved preprocessor as with
+    ``decoding="sample_standing"``."""
     mirror_ensemble: bool = False
     """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token
     from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the

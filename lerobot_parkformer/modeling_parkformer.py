@@ -320,6 +320,7 @@ class ControlDecoder(nn.Module):
         steer_values: Tensor | None = None,
         steer_offset: int = 0,
         steer_window: float | None = None,
+        steer_mean_rows: Tensor | None = None,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
 
@@ -330,6 +331,7 @@ class ControlDecoder(nn.Module):
         ``steer_window`` (fraction of full lock) the mean is taken over the bins within that distance of the
         arg-max bin only: the mean of a two-peaked distribution (keep this lock or swing to the other) lies between
         the peaks, a steer neither choice asks for; the windowed mean stays in the arg-max's peak.
+        ``steer_mean_rows`` (B,) bool: the rows decoded so; the others' steer is the arg-max (None: every row).
 
         ``mirror_perm`` (B, vocab) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed
         by their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
@@ -383,6 +385,8 @@ class ControlDecoder(nn.Module):
                 probs = torch.softmax(steer_logits, dim=-1)
                 mean = probs @ steer_values  # (B,) expected steer, fraction of full lock
                 tok = (mean[:, None] - steer_values).abs().argmin(dim=-1) + steer_offset
+                if steer_mean_rows is not None:
+                    tok = torch.where(steer_mean_rows.to(tok.device), tok, logits.argmax(dim=-1))
             else:
                 tok = logits.argmax(dim=-1)
                 if sample_first is not None and s == 0 and sample_first.any():
@@ -592,6 +596,7 @@ class ParkformerModel(nn.Module):
         sample_first: Tensor | None = None,
         go_first: Tensor | None = None,
         mirror_rows: Tensor | None = None,
+        steer_mean_rows: Tensor | None = None,
     ) -> Tensor:
         """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed.
 
@@ -600,6 +605,7 @@ class ParkformerModel(nn.Module):
         ``mirror_rows`` (B,) bool (``mirror_ensemble``): the memory is (2B, N, D), the batch followed by the mirror
         image of these rows and by the other rows themselves; each token comes from the mixture of the two
         (:meth:`ControlDecoder.generate`).
+        ``steer_mean_rows`` (B,) bool (``decoding="steer_mean"``): the rows whose steer is the mean; None: all.
         """
         tok = self.tokenizer
         ids = self.decoder.generate(
@@ -620,6 +626,7 @@ class ParkformerModel(nn.Module):
             steer_values=tok.axis_values(1) if self.config.decoding == "steer_mean" else None,
             steer_offset=tok.id_range(1)[0],
             steer_window=self.config.steer_mean_window,
+            steer_mean_rows=steer_mean_rows,
         )
         return tok.decode(ids)
 
@@ -741,6 +748,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         policy = super().from_pretrained(pretrained_name_or_path, **kwargs)
         needs_raw_state = (
             policy.config.decoding == "sample_standing"
+            or (policy.config.decoding == "steer_mean" and not policy.config.steer_mean_when_standing)
             or policy.config.pedestrian_guard != "none"
             or policy.config.arc_hazard_input
             or policy.config.mirror_ensemble
@@ -849,6 +857,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             kwargs.get("generator"),
             self._sample_first(batch),
             mirror_rows=mirror_rows,
+            steer_mean_rows=self._steer_mean_rows(batch),
         )
 
     @torch.no_grad()
@@ -865,6 +874,7 @@ class ParkformerPolicy(PreTrainedPolicy):
                 kwargs.get("generator"),
                 self._sample_first(batch),
                 mirror_rows=mirror_rows,
+                steer_mean_rows=self._steer_mean_rows(batch),
             )
             self._action_queue.extend(actions.transpose(0, 1))
         action = self._action_queue.popleft()
@@ -911,7 +921,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         if resume.any():
             sample_first = self._sample_first(batch)
             forced = self.model.generate(
-                memory, 1, generator, sample_first, go_first=resume, mirror_rows=mirror_rows
+                memory,
+                1,
+                generator,
+                sample_first,
+                go_first=resume,
+                mirror_rows=mirror_rows,
+                steer_mean_rows=self._steer_mean_rows(batch),
             )[:, 0]
             forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
             if cfg.pedestrian_guard_pullaway_check_m > 0:
@@ -1064,6 +1080,16 @@ class ParkformerPolicy(PreTrainedPolicy):
             return None
         speed = self._raw_state_entry(batch, 0, 'decoding="sample_standing"')  # m/s
         return speed.abs() < self.config.standstill_speed
+
+    def _steer_mean_rows(self, batch: dict[str, Tensor]) -> Tensor | None:
+        """(B,) bool rows whose steer is decoded by its mean under ``decoding="steer_mean"`` with
+        ``steer_mean_when_standing=False``: the moving cars (|speed| at least ``standstill_speed``); None for all
+        rows (or no ``steer_mean``)."""
+        cfg = self.config
+        if cfg.decoding != "steer_mean" or cfg.steer_mean_when_standing:
+            return None
+        speed = self._raw_state_entry(batch, 0, "steer_mean_when_standing=False")  # m/s
+        return speed.abs() >= cfg.standstill_speed
 
     def _raw_state_entry(self, batch: dict[str, Tensor], index: int, needed_by: str) -> Tensor:
         """(B,) entry ``index`` of the batch's ``observation.state`` with the MEAN_STD normalization undone."""

@@ -142,6 +142,25 @@ def test_steer_mean_decoding_of_a_symmetric_distribution_steers_straight():
     assert (steer > values[hi - lo - 3 - k]).all()
 
 
+def test_steer_mean_when_standing_false_keeps_a_standing_cars_steer_greedy():
+    policy = _policy().eval()
+    obs = observation(synthetic_batch(16, seed=6))
+    obs[OBS_STATE][:, 0] = torch.tensor([0.0] * 8 + [1.0] * 8)  # rows 0-7 stand, 8-15 drive at 1 m/s
+    greedy = policy.predict_action_chunk(obs)
+    policy.config.decoding = "steer_mean"
+    mean = policy.predict_action_chunk(obs)
+    assert (mean[..., 1] != greedy[..., 1]).any(dim=1).all()  # an untrained net: every row's steer moves
+    policy.config.steer_mean_when_standing = False
+    with pytest.raises(ValueError, match="steer_mean_when_standing"):  # the speed needs the state statistics
+        policy.predict_action_chunk(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    split = policy.predict_action_chunk(obs)
+    torch.testing.assert_close(split[:8], greedy[:8])  # standing: greedy, every token
+    torch.testing.assert_close(split[8:], mean[8:])  # moving: the mean
+    policy.reset()
+    torch.testing.assert_close(policy.select_action(obs), split[:, 0])
+
+
 def test_steer_mean_window_must_be_positive():
     with pytest.raises(ValueError, match="steer_mean_window"):
         tiny_config(steer_mean_window=0.0)
