@@ -345,7 +345,9 @@ class ParkformerConfig(PreTrainedConfig):
             if value not in allowed:
                 raise ValueError(f"ParkformerConfig.{name} must be one of {allowed}, got {value!r}")
         if self.steer_mean_window is not None and not self.steer_mean_window > 0:
-            raise ValueError(f"steer_mean_window must be > 0 (fraction of full lock), got {self.steer_mean_window}")
+            raise ValueError(
+                f"steer_mean_window must be > 0 (fraction of full lock), got {self.steer_mean_window}"
+            )
         if not 1 <= self.n_action_steps <= self.n_future_steps:
             raise ValueError(
                 f"n_action_steps must be in [1, n_future_steps={self.n_future_steps}], got {self.n_action_steps}"

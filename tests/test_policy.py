@@ -91,7 +91,9 @@ def test_steer_mean_decoding_takes_the_bin_nearest_the_expected_steer():
     torch.testing.assert_close(chunk[:, 0, 0], greedy[:, 0, 0])
     memory, _ = model.encode(obs)
     bos = torch.full((8, 1), tok.bos_id, dtype=torch.long)
-    pedal = model.decoder(bos, memory)[:, 0].masked_fill(~tok.allowed[0], float("-inf")).argmax(-1, keepdim=True)
+    pedal = (
+        model.decoder(bos, memory)[:, 0].masked_fill(~tok.allowed[0], float("-inf")).argmax(-1, keepdim=True)
+    )
     lo, hi = tok.id_range(1)
     probs = torch.softmax(model.decoder(torch.cat([bos, pedal], 1), memory)[:, 1, lo:hi], dim=-1)
     values = tok.axis_values(1)
@@ -114,7 +116,9 @@ def test_steer_mean_decoding_of_a_symmetric_distribution_steers_straight():
         model.decoder.head.weight.zero_()
         model.decoder.head.bias.copy_(bias)
     obs = observation(synthetic_batch(2))
-    assert (policy.predict_action_chunk(obs)[..., 1] == values[k]).all()  # greedy: the first of the tied peaks
+    assert (
+        policy.predict_action_chunk(obs)[..., 1] == values[k]
+    ).all()  # greedy: the first of the tied peaks
     policy.config.decoding = "steer_mean"
     steer = policy.predict_action_chunk(obs)[..., 1]
     zero = values[values.abs().argmin()]
