@@ -690,8 +690,10 @@ def saved_state_stats(checkpoint: Path) -> tuple[Tensor, Tensor]:
     spec = checkpoint / "policy_preprocessor.json"
     if not spec.is_file():
         raise ValueError(
-            f"{checkpoint} has no policy_preprocessor.json: the raw observation.state statistics that "
-            'decoding="sample_standing" needs come from a local checkpoint folder written by lerobot-train'
+            f"{checkpoint} has no policy_preprocessor.json: the raw observation.state statistics that the "
+            'options reading raw speeds (decoding="sample_standing", steer_mean_when_standing=False, the '
+            "pedestrian guard, arc_hazard_input, the mirror ensemble) need come from a local checkpoint folder "
+            "written by lerobot-train"
         )
     steps = json.loads(spec.read_text()).get("steps", [])
     files = [st["state_file"] for st in steps if st.get("registry_name") == "normalizer_processor"]

@@ -462,6 +462,12 @@ def test_sample_standing_reads_the_state_statistics_of_the_saved_preprocessor(
     mean, std = ParkformerPolicy.from_pretrained(ckpt)._state_stats
     torch.testing.assert_close(mean, torch.zeros(4))  # the fixture's normalizer statistics
     torch.testing.assert_close(std, torch.ones(4))
+    # So does a steer mean that keeps a standing car's steer greedy; the whole-distribution mean reads no speed.
+    steer = {**cfg, "decoding": "steer_mean"}
+    (ckpt / "config.json").write_text(json.dumps(steer))
+    assert ParkformerPolicy.from_pretrained(ckpt)._state_stats is None
+    (ckpt / "config.json").write_text(json.dumps({**steer, "steer_mean_when_standing": False}))
+    torch.testing.assert_close(ParkformerPolicy.from_pretrained(ckpt)._state_stats[1], torch.ones(4))
     (ckpt / "policy_preprocessor.json").unlink()
     with pytest.raises(ValueError, match="policy_preprocessor.json"):
         ParkformerPolicy.from_pretrained(ckpt)
