@@ -16,6 +16,14 @@ def _policy(**overrides):
     return ParkformerPolicy(tiny_config(**overrides))
 
 
+def _half_standing(seed):
+    """An eval-mode policy and a 16-sample batch whose rows 0-7 stand and rows 8-15 drive at 1 m/s."""
+    policy = _policy().eval()
+    obs = observation(synthetic_batch(16, seed=seed))
+    obs[OBS_STATE][:, 0] = torch.tensor([0.0] * 8 + [1.0] * 8)
+    return policy, obs
+
+
 def _in_bins(actions, bins):
     for axis, values in enumerate(bins.axis_values()):
         v = torch.tensor(values)
@@ -147,9 +155,7 @@ def test_steer_mean_decoding_of_a_symmetric_distribution_steers_straight():
 
 
 def test_steer_mean_when_standing_false_keeps_a_standing_cars_steer_greedy():
-    policy = _policy().eval()
-    obs = observation(synthetic_batch(16, seed=6))
-    obs[OBS_STATE][:, 0] = torch.tensor([0.0] * 8 + [1.0] * 8)  # rows 0-7 stand, 8-15 drive at 1 m/s
+    policy, obs = _half_standing(seed=6)
     greedy = policy.predict_action_chunk(obs)
     policy.config.decoding = "steer_mean"
     mean = policy.predict_action_chunk(obs)
@@ -171,9 +177,7 @@ def test_steer_mean_window_must_be_positive():
 
 
 def test_sample_standing_decoding_samples_only_a_standing_cars_first_pedal():
-    policy = _policy().eval()
-    obs = observation(synthetic_batch(16, seed=5))
-    obs[OBS_STATE][:, 0] = torch.tensor([0.0] * 8 + [1.0] * 8)  # rows 0-7 stand, 8-15 drive at 1 m/s
+    policy, obs = _half_standing(seed=5)
     greedy = policy.predict_action_chunk(obs)
     policy.config.decoding = "sample_standing"
     # The raw speed is read through the state statistics: without them the error names the option.
