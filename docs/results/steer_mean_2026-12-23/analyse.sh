@@ -31,10 +31,8 @@ done
 pair gu_smg_perpendicular "$GU" "$D/table_smg_perpendicular.json.gz"
 pair meg_smg_perpendicular "$MEG" "$D/table_smg_perpendicular.json.gz"
 pair sm_smg_perpendicular "$D/table_sm_perpendicular.json.gz" "$D/table_smg_perpendicular.json.gz"
-for s in a b; do
+for s in a b c d; do
     f="$D/table_sm${s}g_perpendicular.json.gz"
-    if [ -f "$f" ]; then
-        pair "sm${s}_sm${s}g_perpendicular" "$D/table_sm${s}_perpendicular.json.gz" "$f"
-        pair "smg_sm${s}g_perpendicular" "$D/table_smg_perpendicular.json.gz" "$f"
-    fi
+    [ -f "$D/table_sm${s}_perpendicular.json.gz" ] && pair "sm${s}_sm${s}g_perpendicular" "$D/table_sm${s}_perpendicular.json.gz" "$f"
+    pair "smg_sm${s}g_perpendicular" "$D/table_smg_perpendicular.json.gz" "$f"
 done
