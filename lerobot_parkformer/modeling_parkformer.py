@@ -1080,18 +1080,19 @@ class ParkformerPolicy(PreTrainedPolicy):
         """(B,) bool rows whose next pedal is sampled: the standing cars under ``decoding="sample_standing"``."""
         if self.config.decoding != "sample_standing":
             return None
-        speed = self._raw_state_entry(batch, 0, 'decoding="sample_standing"')  # m/s
-        return speed.abs() < self.config.standstill_speed
+        return self._standing(batch, 'decoding="sample_standing"')
 
     def _steer_mean_rows(self, batch: dict[str, Tensor]) -> Tensor | None:
         """(B,) bool rows whose steer is decoded by its mean under ``decoding="steer_mean"`` with
-        ``steer_mean_when_standing=False``: the moving cars (|speed| at least ``standstill_speed``); None for all
-        rows (or no ``steer_mean``)."""
+        ``steer_mean_when_standing=False``: the moving cars; None for all rows (or no ``steer_mean``)."""
         cfg = self.config
         if cfg.decoding != "steer_mean" or cfg.steer_mean_when_standing:
             return None
-        speed = self._raw_state_entry(batch, 0, "steer_mean_when_standing=False")  # m/s
-        return speed.abs() >= cfg.standstill_speed
+        return ~self._standing(batch, "steer_mean_when_standing=False")
+
+    def _standing(self, batch: dict[str, Tensor], needed_by: str) -> Tensor:
+        """(B,) bool: the cars whose raw |speed| is below ``standstill_speed``."""
+        return self._raw_state_entry(batch, 0, needed_by).abs() < self.config.standstill_speed
 
     def _raw_state_entry(self, batch: dict[str, Tensor], index: int, needed_by: str) -> Tensor:
         """(B,) entry ``index`` of the batch's ``observation.state`` with the MEAN_STD normalization undone."""
