@@ -202,6 +202,11 @@ class ParkformerConfig(PreTrainedConfig):
     its arg-max and only a moving car's by its mean. The two-peaked steer before a shift (above) is a standing
     car's; the policy then reads the raw speed, from the checkpoint's saved preprocessor as with
     ``decoding="sample_standing"``."""
+    steer_mean_in_forward: bool = True
+    """``decoding="steer_mean"`` only: False decodes the steer of a car whose state gear is forward by its arg-max
+    and only a reversing car's by its mean. Session 45's traces put the mean's cost on the forward pass (it swings
+    early, and the car stands at the shift with the wrong lock) and its gain on the reverse (where greedy flips
+    between the two full locks). Reads the raw gear from the checkpoint's saved preprocessor, as above."""
     mirror_ensemble: bool = False
     """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token
     from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the

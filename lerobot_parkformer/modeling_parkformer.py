@@ -75,6 +75,9 @@ logger = logging.getLogger(__name__)
 
 STEER_STATE_INDEX = STATE_NAMES.index("steer_angle")
 """Entry of ``observation.state`` holding the road wheel's angle (rad), read by ``steer_change_loss_weight``."""
+GEAR_STATE_INDEX = STATE_NAMES.index("gear")
+"""Entry of ``observation.state`` holding the engaged gear (0 forward, 1 reverse), read by
+``steer_mean_in_forward=False``."""
 MAX_STEER_RAD = VehicleParams().max_steer
 """Full lock (rad): a steer command of 1 turns the wheel to this angle (``gym_parking.vehicle``)."""
 
@@ -691,8 +694,8 @@ def saved_state_stats(checkpoint: Path) -> tuple[Tensor, Tensor]:
     if not spec.is_file():
         raise ValueError(
             f"{checkpoint} has no policy_preprocessor.json: the raw observation.state statistics that the "
-            'options reading raw speeds (decoding="sample_standing", steer_mean_when_standing=False, the '
-            "pedestrian guard, arc_hazard_input, the mirror ensemble) need come from a local checkpoint folder "
+            'options reading raw state entries (decoding="sample_standing", steer_mean_when_standing=False, '
+            "steer_mean_in_forward=False, the pedestrian guard, arc_hazard_input, the mirror ensemble) need come from a local checkpoint folder "
             "written by lerobot-train"
         )
     steps = json.loads(spec.read_text()).get("steps", [])
@@ -750,7 +753,10 @@ class ParkformerPolicy(PreTrainedPolicy):
         policy = super().from_pretrained(pretrained_name_or_path, **kwargs)
         needs_raw_state = (
             policy.config.decoding == "sample_standing"
-            or (policy.config.decoding == "steer_mean" and not policy.config.steer_mean_when_standing)
+            or (
+                policy.config.decoding == "steer_mean"
+                and not (policy.config.steer_mean_when_standing and policy.config.steer_mean_in_forward)
+            )
             or policy.config.pedestrian_guard != "none"
             or policy.config.arc_hazard_input
             or policy.config.mirror_ensemble
@@ -1083,12 +1089,18 @@ class ParkformerPolicy(PreTrainedPolicy):
         return self._standing(batch, 'decoding="sample_standing"')
 
     def _steer_mean_rows(self, batch: dict[str, Tensor]) -> Tensor | None:
-        """(B,) bool rows whose steer is decoded by its mean under ``decoding="steer_mean"`` with
-        ``steer_mean_when_standing=False``: the moving cars; None for all rows (or no ``steer_mean``)."""
+        """(B,) bool rows whose steer is decoded by its mean under ``decoding="steer_mean"``: the moving cars
+        with ``steer_mean_when_standing=False``, the cars in reverse gear with ``steer_mean_in_forward=False``
+        (both: the moving reversing cars); None for all rows (both true, or no ``steer_mean``)."""
         cfg = self.config
-        if cfg.decoding != "steer_mean" or cfg.steer_mean_when_standing:
+        if cfg.decoding != "steer_mean" or (cfg.steer_mean_when_standing and cfg.steer_mean_in_forward):
             return None
-        return ~self._standing(batch, "steer_mean_when_standing=False")
+        rows = torch.ones(batch[OBS_STATE].shape[0], dtype=torch.bool, device=batch[OBS_STATE].device)
+        if not cfg.steer_mean_when_standing:
+            rows &= ~self._standing(batch, "steer_mean_when_standing=False")
+        if not cfg.steer_mean_in_forward:
+            rows &= self._raw_state_entry(batch, GEAR_STATE_INDEX, "steer_mean_in_forward=False") > 0.5
+        return rows
 
     def _standing(self, batch: dict[str, Tensor], needed_by: str) -> Tensor:
         """(B,) bool: the cars whose raw |speed| is below ``standstill_speed``."""

@@ -466,8 +466,9 @@ def test_sample_standing_reads_the_state_statistics_of_the_saved_preprocessor(
     steer = {**cfg, "decoding": "steer_mean"}
     (ckpt / "config.json").write_text(json.dumps(steer))
     assert ParkformerPolicy.from_pretrained(ckpt)._state_stats is None
-    (ckpt / "config.json").write_text(json.dumps({**steer, "steer_mean_when_standing": False}))
-    torch.testing.assert_close(ParkformerPolicy.from_pretrained(ckpt)._state_stats[1], torch.ones(4))
+    for split in ("steer_mean_when_standing", "steer_mean_in_forward"):  # each reads a raw state entry
+        (ckpt / "config.json").write_text(json.dumps({**steer, split: False}))
+        torch.testing.assert_close(ParkformerPolicy.from_pretrained(ckpt)._state_stats[1], torch.ones(4))
     (ckpt / "policy_preprocessor.json").unlink()
     with pytest.raises(ValueError, match="policy_preprocessor.json"):
         ParkformerPolicy.from_pretrained(ckpt)

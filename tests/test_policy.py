@@ -8,6 +8,7 @@ import torch
 from gym_parking.action_bins import ACTION_BINS_RELPATH, ActionBins, power_bins
 from gym_parking.features import ACTION, OBS_BEV, OBS_GOAL, OBS_PEDESTRIANS, OBS_PEDESTRIANS_FUTURE, OBS_STATE
 from lerobot_parkformer import ParkformerConfig, ParkformerPolicy, make_parkformer_pre_post_processors
+from lerobot_parkformer.modeling_parkformer import GEAR_STATE_INDEX
 from lerobot_parkformer.testing import observation, synthetic_batch, tiny_config
 
 
@@ -169,6 +170,30 @@ def test_steer_mean_when_standing_false_keeps_a_standing_cars_steer_greedy():
     torch.testing.assert_close(split[8:], mean[8:])  # moving: the mean
     policy.reset()
     torch.testing.assert_close(policy.select_action(obs), split[:, 0])
+
+
+def test_steer_mean_in_forward_false_keeps_a_forward_cars_steer_greedy():
+    policy, obs = _half_standing(seed=7)
+    # Each half (standing, moving): 4 cars in reverse gear, then 4 in forward.
+    reverse = torch.tensor([True] * 4 + [False] * 4 + [True] * 4 + [False] * 4)
+    obs[OBS_STATE][:, GEAR_STATE_INDEX] = reverse.float()
+    greedy = policy.predict_action_chunk(obs)
+    policy.config.decoding = "steer_mean"
+    mean = policy.predict_action_chunk(obs)
+    assert (mean[..., 1] != greedy[..., 1]).any(dim=1).all()  # an untrained net: every row's steer moves
+    policy.config.steer_mean_in_forward = False
+    with pytest.raises(ValueError, match="steer_mean_in_forward"):  # the gear needs the state statistics
+        policy.predict_action_chunk(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    split = policy.predict_action_chunk(obs)
+    torch.testing.assert_close(split[~reverse], greedy[~reverse])  # forward gear: greedy, every token
+    torch.testing.assert_close(split[reverse], mean[reverse])  # reverse gear: the mean
+    # With steer_mean_when_standing=False as well, only the moving reversing cars (rows 8-11) take the mean.
+    policy.config.steer_mean_when_standing = False
+    both = policy.predict_action_chunk(obs)
+    moving_reverse = reverse & (torch.arange(16) >= 8)
+    torch.testing.assert_close(both[moving_reverse], mean[moving_reverse])
+    torch.testing.assert_close(both[~moving_reverse], greedy[~moving_reverse])
 
 
 def test_steer_mean_window_must_be_positive():
