@@ -251,6 +251,22 @@ class ParkformerConfig(PreTrainedConfig):
     ``perception="bev_gt"``, whose input raster it reads. 0 (the default): off."""
     pedestrian_guard_pullaway_margin_m: float = 0.1
     """Clearance, m, the pull-away check keeps between the swept outline and the BEV's occupied cell centres."""
+    obstacle_brake: bool = False
+    """A test-time rule on top of the network, not in the paper (session 46, exploratory; an automatic emergency
+    brake): on every selected control, a car that moves (|speed| >= ``standstill_speed``, swept in the direction
+    it moves) or stands and is about to pull away (a decoded pedal > 0, swept in the decoded gear) has its outline,
+    inflated by ``obstacle_brake_margin_m``, swept along its arc (the current road-wheel angle) over its stopping
+    distance (:func:`~lerobot_parkformer.guard.stopping_lengths`: ``obstacle_brake_reaction_s`` and
+    ``obstacle_brake_extra_m``); where that covers a vehicle or obstacle cell of ``observation.bev``, the pedal
+    becomes a full brake (steer and gear stay the network's). Stateless. The street's collisions left under the
+    pedestrian guard are parked cars and the planter, which the walker test does not see. Needs
+    ``perception="bev_gt"`` and the dataset's ``observation.state`` statistics."""
+    obstacle_brake_margin_m: float = 0.1
+    """``obstacle_brake``: how far, m, the swept outline is inflated."""
+    obstacle_brake_reaction_s: float = 0.1
+    """``obstacle_brake``: seconds of travel at the current speed added to the braking distance."""
+    obstacle_brake_extra_m: float = 0.1
+    """``obstacle_brake``: metres added to the look-ahead (the whole look-ahead of a car about to pull away)."""
 
     # --- Losses -------------------------------------------------------------------------------------------
     hold_loss_weight: float = 1.0
@@ -470,6 +486,17 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 "pedestrian_guard_pullaway_check_m > 0 reads the GT BEV raster ('observation.bev'), the input of "
                 f"perception='bev_gt', got perception={self.perception!r}"
+            )
+        brake = (self.obstacle_brake_margin_m, self.obstacle_brake_reaction_s, self.obstacle_brake_extra_m)
+        if not all(math.isfinite(v) and v >= 0 for v in brake):
+            raise ValueError(
+                "obstacle_brake_margin_m, obstacle_brake_reaction_s and obstacle_brake_extra_m must be finite and "
+                f">= 0, got {brake}"
+            )
+        if self.obstacle_brake and self.perception != "bev_gt":
+            raise ValueError(
+                "obstacle_brake reads the GT BEV raster ('observation.bev'), the input of perception='bev_gt', got "
+                f"perception={self.perception!r}"
             )
         if self.yield_radius_m <= 0:
             raise ValueError(f"yield_radius_m must be > 0, got {self.yield_radius_m}")

@@ -105,7 +105,7 @@ def arc_blocked(
     cell_y: np.ndarray,
     wheel_angle: np.ndarray,
     reverse: np.ndarray,
-    length: float,
+    length: float | np.ndarray,
     margin: float,
     params: VehicleParams | None = None,
     step: float = 0.25,
@@ -120,31 +120,35 @@ def arc_blocked(
             ego-centre frame of ``cell_x`` (rows,) / ``cell_y`` (cols,), the cells' centres in metres.
         wheel_angle: (B,) road-wheel angle, rad. reverse: (B,) bool, the gear of the pulled action.
         length: metres of arc checked, past the pose the car stands at (which is not checked: a car parked close
-            to a neighbour may still pull away from it). margin: how far, m, the outline is inflated.
+            to a neighbour may still pull away from it); one for every car, or (B,) one each (the obstacle brake's
+            stopping distances). margin: how far, m, the outline is inflated.
         params: the car (the env's default car when None). step: spacing of the checked poses along the arc, m.
     """
     if occupied.ndim != 3 or occupied.shape[1:] != (len(cell_x), len(cell_y)):
         raise ValueError(
             f"arc_blocked: occupied must be (B, {len(cell_x)}, {len(cell_y)}), got {tuple(occupied.shape)}"
         )
+    lengths = np.broadcast_to(np.asarray(length, dtype=float), (len(wheel_angle),))
     params = params or VehicleParams()
     rear_x = -(params.length / 2.0 - params.rear_axle_offset)  # the body's rear edge in the rear-axle frame
     front_x = rear_x + params.length
     half_w = params.width / 2.0 + margin
     rear = centre_to_rear(0.0, 0.0, 0.0, params.rear_axle_offset)
-    # Only cells a swept outline can reach: the rear axle moves at most `length` from where it stands, and the
-    # inflated outline reaches at most its far corner's distance from the rear axle.
-    reach = abs(rear[0]) + length + np.hypot(max(abs(rear_x), front_x) + margin, half_w)
+    corner = np.hypot(max(abs(rear_x), front_x) + margin, half_w)
     out = np.zeros(len(wheel_angle), dtype=bool)
     for b in range(len(wheel_angle)):
         rows, cols = np.nonzero(occupied[b])
         pts = np.stack([cell_x[rows], cell_y[cols]], axis=-1)
-        pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= reach]
+        # Only cells a swept outline can reach: the rear axle moves at most `length` from where it stands, and the
+        # inflated outline reaches at most its far corner's distance from the rear axle.
+        pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= abs(rear[0]) + lengths[b] + corner]
         if len(pts) == 0:
             continue
         curvature = np.tan(float(wheel_angle[b])) / params.wheelbase
         # (N, 3) rear-axle poses past the one the car stands at.
-        poses = arc_poses(rear, -1 if reverse[b] else 1, curvature, length, step)[1:]
+        poses = arc_poses(rear, -1 if reverse[b] else 1, curvature, float(lengths[b]), step)[1:]
+        if len(poses) == 0:  # an arc shorter than one step
+            continue
         # The cells in each pose's rear-axle frame (N, P, 2).
         dx = pts[None, :, 0] - poses[:, None, 0]
         dy = pts[None, :, 1] - poses[:, None, 1]
@@ -153,3 +157,15 @@ def arc_blocked(
         inside = (lx >= rear_x - margin) & (lx <= front_x + margin) & (np.abs(ly) <= half_w)
         out[b] = bool(inside.any())
     return out
+
+
+def stopping_lengths(
+    speed: np.ndarray, reaction_s: float, extra_m: float, params: VehicleParams | None = None
+) -> np.ndarray:
+    """(B,) metres a car at ``speed`` (B,) m/s covers before it stands if it starts a full brake ``reaction_s``
+    from now, plus ``extra_m``: |v| t + v^2 / (2 max_brake) + extra. The obstacle brake's look-ahead: the brake
+    acts within the step it is commanded in, and ``reaction_s`` covers a step that passes before the test sees the
+    hazard (the raster's cells are 0.31 m apart)."""
+    params = params or VehicleParams()
+    v = np.abs(np.asarray(speed, dtype=float))
+    return v * reaction_s + v * v / (2.0 * params.max_brake) + extra_m

@@ -50,7 +50,7 @@ from gym_parking.rig import BEV_CLASSES
 from gym_parking.vehicle import VehicleParams
 
 from .configuration_parkformer import ParkformerConfig
-from .guard import arc_blocked, arc_hazards, guard_actions
+from .guard import FULL_BRAKE, arc_blocked, arc_hazards, guard_actions, stopping_lengths
 from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
 from .lss import (
     IMAGE_STRIDE,
@@ -695,7 +695,8 @@ def saved_state_stats(checkpoint: Path) -> tuple[Tensor, Tensor]:
         raise ValueError(
             f"{checkpoint} has no policy_preprocessor.json: the raw observation.state statistics that the "
             'options reading raw state entries (decoding="sample_standing", steer_mean_when_standing=False, '
-            "steer_mean_in_forward=False, the pedestrian guard, arc_hazard_input, the mirror ensemble) need come from a local checkpoint folder "
+            "steer_mean_in_forward=False, the pedestrian guard, arc_hazard_input, the mirror ensemble, the "
+            "obstacle brake) need come from a local checkpoint folder "
             "written by lerobot-train"
         )
     steps = json.loads(spec.read_text()).get("steps", [])
@@ -760,6 +761,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             or policy.config.pedestrian_guard != "none"
             or policy.config.arc_hazard_input
             or policy.config.mirror_ensemble
+            or policy.config.obstacle_brake
         )
         if policy._state_stats is None and needs_raw_state:
             policy._state_stats = saved_state_stats(Path(pretrained_name_or_path))
@@ -892,7 +894,29 @@ class ParkformerPolicy(PreTrainedPolicy):
             if self.config.pedestrian_guard == "arc_resume":
                 # n_action_steps is 1 here (the config checks it), so memory is this step's.
                 action = self._guard_resume(batch, memory, action, held, kwargs.get("generator"), mirror_rows)
+        if self.config.obstacle_brake:
+            action = self._obstacle_brake(batch, action)
         return action
+
+    def _obstacle_brake(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
+        """``obstacle_brake``: (B, 3) -> (B, 3), a full brake for the rows whose stopping arc meets a parked car or
+        an obstacle of the batch's GT BEV raster."""
+        cfg = self.config
+        speed = self._raw_state_entry(batch, 0, "obstacle_brake")
+        moving = speed.abs() >= cfg.standstill_speed
+        rows = moving | (action[:, 0] > 0.0)  # moving, or standing and about to pull away
+        if not rows.any():
+            return action
+        reverse = torch.where(moving, speed < 0.0, action[:, 2] > 0.5)
+        length = stopping_lengths(
+            speed.detach().cpu().double().numpy(), cfg.obstacle_brake_reaction_s, cfg.obstacle_brake_extra_m
+        )
+        hit = self._arc_blocked(
+            batch, rows, reverse, length, cfg.obstacle_brake_margin_m, "obstacle_brake", 0.05
+        )
+        braked = action.clone()
+        braked[hit, 0] = FULL_BRAKE
+        return braked
 
     def _guard_resume(
         self,
@@ -949,20 +973,44 @@ class ParkformerPolicy(PreTrainedPolicy):
         """``pedestrian_guard_pullaway_check_m``: (B,) bool, the ``rows`` whose forced action (B, 3) would sweep the
         car into a parked car or an obstacle of the batch's GT BEV raster (:func:`~lerobot_parkformer.guard.arc_blocked`)."""
         cfg = self.config
+        return self._arc_blocked(
+            batch,
+            rows,
+            forced[:, 2] > 0.5,
+            cfg.pedestrian_guard_pullaway_check_m,
+            cfg.pedestrian_guard_pullaway_margin_m,
+            "pedestrian_guard_pullaway_check_m",
+        )
+
+    def _arc_blocked(
+        self,
+        batch: dict[str, Tensor],
+        rows: Tensor,
+        reverse: Tensor,
+        length: float | np.ndarray,
+        margin: float,
+        needed_by: str,
+        step: float = 0.25,
+    ) -> Tensor:
+        """(B,) bool: the ``rows`` (B,) bool (at least one) whose outline swept ``length`` m (one, or (B,) each)
+        along the arc of the current road-wheel angle, in reverse where ``reverse`` (B,) bool, covers a parked car or
+        an obstacle of the batch's GT BEV raster (:func:`~lerobot_parkformer.guard.arc_blocked`)."""
         blocked = torch.zeros_like(rows)
-        idx = torch.nonzero(rows).flatten()  # the caller passes at least one row
+        idx = torch.nonzero(rows).flatten()
         raster = self.model.resample_bev(batch[OBS_BEV][idx])  # (n, 5, rows, cols) {0, 1}
         occupied = raster[:, [BEV_CLASSES.index("vehicle"), BEV_CLASSES.index("obstacle")]].amax(dim=1) > 0.5
-        wheel = self._raw_state_entry(batch, STEER_STATE_INDEX, "pedestrian_guard_pullaway_check_m")[idx]
-        cell_x, cell_y = cfg.bev_spec.cell_centres()
+        wheel = self._raw_state_entry(batch, STEER_STATE_INDEX, needed_by)[idx]
+        cell_x, cell_y = self.config.bev_spec.cell_centres()
+        idx_np = idx.cpu().numpy()
         hit = arc_blocked(
             occupied.cpu().numpy(),
             cell_x,
             cell_y,
             wheel.detach().cpu().double().numpy(),
-            (forced[idx, 2] > 0.5).cpu().numpy(),
-            cfg.pedestrian_guard_pullaway_check_m,
-            cfg.pedestrian_guard_pullaway_margin_m,
+            reverse[idx].cpu().numpy(),
+            length if np.isscalar(length) else np.asarray(length)[idx_np],
+            margin,
+            step=step,
         )
         blocked[idx] = torch.from_numpy(hit).to(rows.device)
         return blocked

@@ -7,7 +7,7 @@ import torch
 from gym_parking.features import MAX_PEDESTRIANS, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURES, PED_HISTORY
 from gym_parking.vehicle import VehicleParams
 from lerobot_parkformer import ParkformerConfig, ParkformerPolicy
-from lerobot_parkformer.guard import FULL_BRAKE, arc_blocked, arc_hazards, guard_actions
+from lerobot_parkformer.guard import FULL_BRAKE, arc_blocked, arc_hazards, guard_actions, stopping_lengths
 from lerobot_parkformer.testing import observation, synthetic_batch, tiny_config
 
 
@@ -312,3 +312,65 @@ def test_arc_hazard_lr_scale_gives_the_map_its_own_optimizer_group():
     assert "lr" not in rest and len(rest["params"]) == len(list(policy.parameters())) - 1
     optimizer = policy.config.get_optimizer_preset().build(policy.get_optim_params())
     assert [g["lr"] for g in optimizer.param_groups] == pytest.approx([1e-4, 3e-3])
+
+
+def test_stopping_lengths_and_per_car_arc_lengths():
+    from gym_parking.features import BEV_GT_SPEC
+
+    car = VehicleParams()
+    # |v| t + v^2 / (2 max_brake) + extra, whichever way the car moves.
+    got = stopping_lengths(np.array([0.0, 2.0, -2.0]), 0.1, 0.1, car)
+    np.testing.assert_allclose(
+        got, [0.1, 0.2 + 4.0 / (2 * car.max_brake) + 0.1, 0.2 + 4.0 / (2 * car.max_brake) + 0.1]
+    )
+    xs, ys = BEV_GT_SPEC.cell_centres()
+    ahead = _boxes_raster(BEV_GT_SPEC, [(car.length / 2.0 + 1.0, car.length / 2.0 + 5.0, -1.0, 1.0)], batch=3)
+    # One length each: 0.5 m stops short of the car 1.0 m ahead, 1.5 m reaches it; an arc shorter than one step
+    # checks nothing.
+    got = arc_blocked(
+        ahead, xs, ys, np.zeros(3), np.zeros(3, bool), np.array([0.5, 1.5, 0.01]), 0.1, step=0.05
+    )
+    np.testing.assert_array_equal(got, [False, True, False])
+
+
+def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
+    from gym_parking.rig import BEV_CLASSES
+
+    with pytest.raises(ValueError, match="bev_gt"):
+        tiny_config(obstacle_brake=True)
+    with pytest.raises(ValueError, match="finite and >= 0"):
+        tiny_config(perception="bev_gt", obstacle_brake=True, obstacle_brake_margin_m=-0.1)
+    torch.manual_seed(0)
+    cfg = tiny_config(perception="bev_gt", obstacle_brake=True)
+    policy = ParkformerPolicy(cfg).eval()
+    tok = policy.model.tokenizer
+    lo, hi = tok.id_range(0)
+    with torch.no_grad():  # a network that always asks for full throttle in forward gear
+        policy.model.decoder.head.bias[hi - 1] += 100.0
+        policy.model.decoder.head.bias[tok.offsets[2]] += 100.0
+    obs = observation(synthetic_batch(4, seed=5))
+    # Rows: 2 m/s forward towards a car 0.3 m past the bumper (its first cell centre 0.46 m past it, on this
+    # 0.625 m grid); the same with the car 3 m past it; reversing at 1 m/s away from a car 0.3 m ahead; standing
+    # 0.3 m behind one.
+    obs[OBS_STATE][:, 0] = torch.tensor([2.0, 2.0, -1.0, 0.0])
+    obs[OBS_STATE][:, 2] = 0.0  # wheels straight
+    spec, front = cfg.bev_spec, VehicleParams().length / 2.0
+    bev = torch.zeros(4, len(BEV_CLASSES), *spec.shape)
+    for row, gap in enumerate([0.3, 3.0, 0.3, 0.3]):
+        box = _boxes_raster(spec, [(front + gap, 9.0, -1, 1)])[0]
+        bev[row, BEV_CLASSES.index("vehicle")] = torch.from_numpy(box)
+    obs["observation.bev"] = bev
+    policy.reset()
+    with pytest.raises(ValueError, match="obstacle_brake"):  # the speed needs the state statistics
+        policy.select_action(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    policy.reset()
+    pedals = policy.select_action(obs)[:, 0]
+    full = float(tok.axis_values(0)[-1])
+    # The moving car's 0.7 m stopping arc (0.2 + 0.4 + 0.1, its outline inflated by 0.1 m) meets the near car; the
+    # others drive on (the standing car's look-ahead is obstacle_brake_extra_m, 0.1 m).
+    assert pedals.tolist() == [FULL_BRAKE, full, full, full]
+    policy.config.obstacle_brake_extra_m = 1.0  # a look-ahead that reaches the car from the standstill
+    assert policy.select_action(obs)[:, 0].tolist() == [FULL_BRAKE, full, full, FULL_BRAKE]
+    policy.config.obstacle_brake = False
+    assert policy.select_action(obs)[:, 0].tolist() == [full] * 4
