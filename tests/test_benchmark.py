@@ -401,6 +401,22 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
     )
     assert decoding_of(both) == "mirror_ensemble=True on perpendicular+parallel"
     assert decoding_of(guarded) is None and guard_rule_of(mirrored) is None
+    # The obstacle brake is a rule too, with or without the pedestrian guard; steer_mean names its variants.
+    braked = _checkpoint_with(
+        tiny_checkpoint,
+        tmp_path / "braked",
+        perception="bev_gt",
+        obstacle_brake=True,
+        obstacle_brake_margin_m=0.2,
+    )
+    assert guard_rule_of(braked) == (
+        "obstacle_brake=True, brake_margin_m=0.2, brake_reaction_s=0.1, brake_extra_m=0.1"
+    )
+    meaned = _checkpoint_with(
+        tiny_checkpoint, tmp_path / "meaned", decoding="steer_mean", steer_mean_in_forward=False
+    )
+    assert decoding_of(meaned) == "decoding='steer_mean', steer_mean_in_forward=False"
+    assert guard_rule_of(meaned) is None
     table = _table({name: M.summarize(episodes) for name in ("pf", "pf_guard", "pf_hz", "pf_me")})
     rows = table["scenarios"]["perpendicular"]["rows"]
     rows["pf_guard"]["test_time_rule"] = rule

@@ -537,6 +537,14 @@ def training_budget_of(policy_path: str | Path) -> str | None:
 
 TEST_TIME_RULE_OPTIONS = ("pedestrian_guard_unstall_steps", "pedestrian_guard_pullaway_check_m")
 """Options of ``pedestrian_guard`` a row's label names when they are on (non-zero)."""
+OBSTACLE_BRAKE_OPTIONS = ("obstacle_brake_margin_m", "obstacle_brake_reaction_s", "obstacle_brake_extra_m")
+"""Settings of ``obstacle_brake`` a row's label names (the config's defaults where its ``config.json`` has none)."""
+STEER_MEAN_OPTIONS = {
+    "steer_mean_window": None,
+    "steer_mean_when_standing": True,
+    "steer_mean_in_forward": True,
+}
+"""Options of ``decoding="steer_mean"`` with their defaults: a row's label names those set otherwise."""
 
 
 def guard_rule_of(policy_path: str | Path) -> str | None:
@@ -545,12 +553,22 @@ def guard_rule_of(policy_path: str | Path) -> str | None:
 
     A table marks such a row, so that a rule (not in the paper) is never read as ParkFormer itself."""
     cfg = json.loads((Path(policy_path) / "config.json").read_text())
+    parts = []
     guard = cfg.get("pedestrian_guard") or "none"
-    if guard == "none":
-        return None
-    parts = [f"pedestrian_guard={guard!r}"]
-    parts += [f"{k.removeprefix('pedestrian_guard_')}={cfg[k]}" for k in TEST_TIME_RULE_OPTIONS if cfg.get(k)]
-    return ", ".join(parts)
+    if guard != "none":
+        parts.append(f"pedestrian_guard={guard!r}")
+        parts += [
+            f"{k.removeprefix('pedestrian_guard_')}={cfg[k]}" for k in TEST_TIME_RULE_OPTIONS if cfg.get(k)
+        ]
+    if cfg.get("obstacle_brake"):
+        from ..configuration_parkformer import ParkformerConfig
+
+        parts.append("obstacle_brake=True")
+        parts += [
+            f"{k.removeprefix('obstacle_')}={cfg.get(k, getattr(ParkformerConfig, k))}"
+            for k in OBSTACLE_BRAKE_OPTIONS
+        ]
+    return ", ".join(parts) or None
 
 
 def hand_made_inputs_of(policy_path: str | Path) -> str | None:
@@ -577,6 +595,10 @@ def decoding_of(policy_path: str | Path) -> str | None:
     parts = []
     if (cfg.get("decoding") or "greedy") != "greedy":
         parts.append(f"decoding={cfg['decoding']!r}")
+    if cfg.get("decoding") == "steer_mean":
+        parts += [
+            f"{k}={cfg[k]}" for k, default in STEER_MEAN_OPTIONS.items() if cfg.get(k, default) != default
+        ]
     if cfg.get("mirror_ensemble"):
         scenarios = cfg.get("mirror_ensemble_scenarios") or ["perpendicular"]  # the option's default
         parts.append(f"mirror_ensemble=True on {'+'.join(scenarios)}")
