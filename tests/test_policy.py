@@ -155,17 +155,23 @@ def test_steer_mean_decoding_of_a_symmetric_distribution_steers_straight():
     assert (steer > values[hi - lo - 3 - k]).all()
 
 
-def test_steer_mean_when_standing_false_keeps_a_standing_cars_steer_greedy():
-    policy, obs = _half_standing(seed=6)
+def _greedy_mean_and_split(policy, obs, option):
+    """The greedy and the steer_mean chunks of ``obs``, then the chunk with the steer_mean ``option`` set False,
+    which reads a raw state entry: refused without the state statistics, with an error naming the option."""
     greedy = policy.predict_action_chunk(obs)
     policy.config.decoding = "steer_mean"
     mean = policy.predict_action_chunk(obs)
     assert (mean[..., 1] != greedy[..., 1]).any(dim=1).all()  # an untrained net: every row's steer moves
-    policy.config.steer_mean_when_standing = False
-    with pytest.raises(ValueError, match="steer_mean_when_standing"):  # the speed needs the state statistics
+    setattr(policy.config, option, False)
+    with pytest.raises(ValueError, match=option):
         policy.predict_action_chunk(obs)
     policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
-    split = policy.predict_action_chunk(obs)
+    return greedy, mean, policy.predict_action_chunk(obs)
+
+
+def test_steer_mean_when_standing_false_keeps_a_standing_cars_steer_greedy():
+    policy, obs = _half_standing(seed=6)
+    greedy, mean, split = _greedy_mean_and_split(policy, obs, "steer_mean_when_standing")
     torch.testing.assert_close(split[:8], greedy[:8])  # standing: greedy, every token
     torch.testing.assert_close(split[8:], mean[8:])  # moving: the mean
     policy.reset()
@@ -177,15 +183,7 @@ def test_steer_mean_in_forward_false_keeps_a_forward_cars_steer_greedy():
     # Each half (standing, moving): 4 cars in reverse gear, then 4 in forward.
     reverse = torch.tensor([True] * 4 + [False] * 4 + [True] * 4 + [False] * 4)
     obs[OBS_STATE][:, GEAR_STATE_INDEX] = reverse.float()
-    greedy = policy.predict_action_chunk(obs)
-    policy.config.decoding = "steer_mean"
-    mean = policy.predict_action_chunk(obs)
-    assert (mean[..., 1] != greedy[..., 1]).any(dim=1).all()  # an untrained net: every row's steer moves
-    policy.config.steer_mean_in_forward = False
-    with pytest.raises(ValueError, match="steer_mean_in_forward"):  # the gear needs the state statistics
-        policy.predict_action_chunk(obs)
-    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
-    split = policy.predict_action_chunk(obs)
+    greedy, mean, split = _greedy_mean_and_split(policy, obs, "steer_mean_in_forward")
     torch.testing.assert_close(split[~reverse], greedy[~reverse])  # forward gear: greedy, every token
     torch.testing.assert_close(split[reverse], mean[reverse])  # reverse gear: the mean
     # With steer_mean_when_standing=False as well, only the moving reversing cars (rows 8-11) take the mean.

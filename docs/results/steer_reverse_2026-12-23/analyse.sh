@@ -6,18 +6,7 @@ set -euo pipefail
 D=docs/results/steer_reverse_2026-12-23
 SM=docs/results/steer_mean_2026-12-23
 DEF=docs/results/amd_rerun_e2e_2026-12-18/table_om05_amd      # the default (session 23's AMD tables)
-pair() {  # name A B
-    python docs/results/pedestrian_guard_2026-12-22/paired.py "$2" "$3" --json "$D/paired_$1.json" > /dev/null
-    python docs/results/mirror_ensemble_2026-12-23/heading.py "$2" "$3" --json "$D/heading_$1.json" > /dev/null
-    python - "$D/paired_$1.json" "$D/heading_$1.json" "$1" <<'PY'
-import json, sys
-p, h = (json.load(open(f)) for f in sys.argv[1:3])
-b, w = h["b"], h["paired_on_both_parked"]
-print(f"{sys.argv[3]:28s} won {p['b_parks_a_not']:3d} lost {p['a_parks_b_not']:3d} sign p {p['sign_test_p']:.2g} | "
-      f"OE {h['a']['OE']:.3f} -> {b['OE']:.3f} signed {h['a']['signed_mean']:+.3f} -> {b['signed_mean']:+.3f} "
-      f"| |err| Wilcoxon p {w['abs_heading_error_b_minus_a']['p']:.1g} (n {w['n']})")
-PY
-}
+source docs/results/pair.sh
 for sc in perpendicular parallel; do
     pair "om05_smr_$sc" "${DEF}_$sc.json.gz" "$D/table_smr_$sc.json.gz"
     pair "sm_smr_$sc" "$SM/table_sm_$sc.json.gz" "$D/table_smr_$sc.json.gz"

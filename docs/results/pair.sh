@@ -1,0 +1,14 @@
+# Sourced by the session folders' analyse.sh (sessions 45-46): pair NAME A B writes $D/paired_NAME.json (run-for-run
+# outcomes, sign test) and $D/heading_NAME.json (heading errors, Wilcoxon) for two benchmark tables, and prints one line.
+pair() {
+    python docs/results/pedestrian_guard_2026-12-22/paired.py "$2" "$3" --json "$D/paired_$1.json" > /dev/null
+    python docs/results/mirror_ensemble_2026-12-23/heading.py "$2" "$3" --json "$D/heading_$1.json" > /dev/null
+    python - "$D/paired_$1.json" "$D/heading_$1.json" "$1" <<'PY'
+import json, sys
+p, h = (json.load(open(f)) for f in sys.argv[1:3])
+b, w = h["b"], h["paired_on_both_parked"]
+print(f"{sys.argv[3]:32s} won {p['b_parks_a_not']:3d} lost {p['a_parks_b_not']:3d} sign p {p['sign_test_p']:.2g} | "
+      f"OE {h['a']['OE']:.3f} -> {b['OE']:.3f} signed {h['a']['signed_mean']:+.3f} -> {b['signed_mean']:+.3f} "
+      f"| |err| Wilcoxon p {w['abs_heading_error_b_minus_a']['p']:.1g} (n {w['n']})")
+PY
+}
