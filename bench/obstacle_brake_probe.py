@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections import Counter
 from dataclasses import replace
 from pathlib import Path
 
@@ -45,7 +46,8 @@ def probe(checkpoint: Path, scenario: str, every: int, overrides: dict) -> dict:
         driver.reset(env)
         fired, done, n = 0, False, 0
         while not done:
-            label = driver.act(obs)
+            # The expert's label alone: the driver's own policy step (which DaggerDriver.act runs too) is not needed.
+            label = driver.expert.act(obs)
             batch = driver._policy_batch(obs)
             with torch.inference_mode():
                 braked = policy._obstacle_brake(batch, torch.as_tensor(label, dtype=torch.float32)[None])[0]
@@ -93,10 +95,7 @@ def main() -> None:
     out = probe(args.checkpoint, args.scenario, args.every, overrides)
     summary = {k: v for k, v in out.items() if k != "per_run"}
     print(json.dumps(summary, indent=2))
-    terms = {}
-    for r in out["per_run"]:
-        terms[r["termination"]] = terms.get(r["termination"], 0) + 1
-    print("expert terminations:", terms)
+    print("expert terminations:", dict(Counter(r["termination"] for r in out["per_run"])))
     if args.output:
         args.output.write_text(json.dumps(out, indent=1))
 
