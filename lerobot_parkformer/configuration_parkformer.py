@@ -267,6 +267,21 @@ class ParkformerConfig(PreTrainedConfig):
     """``obstacle_brake``: seconds of travel at the current speed added to the braking distance."""
     obstacle_brake_extra_m: float = 0.1
     """``obstacle_brake``: metres added to the look-ahead (the whole look-ahead of a car about to pull away)."""
+    park_hold: bool = False
+    """A test-time rule on top of the network, not in the paper (session 47, exploratory): a car whose centre is
+    within ``park_hold_radius_m`` of the slot centre (the ``observation.goal`` input), whose heading is within
+    ``park_hold_yaw_deg`` of the slot axis (either way round) and whose |speed| is at most ``park_hold_speed`` gets a
+    full brake, so that it stands still there until the run ends. The network alone often stops inside the slot's
+    tolerances and then creeps on (E2E Parking's expert, whose labels it copies, corrects to a tighter goal), which
+    times a parked car out or drives it into the planter (``docs/benchmark.md``, session 47). The box is a fraction
+    of the world's tolerances (1.0 m along, 0.6 m across, 10 deg). Applied last, after the pedestrian guard and the
+    obstacle brake. Needs the dataset's ``observation.state`` statistics to read the raw speed."""
+    park_hold_radius_m: float = 0.3
+    """``park_hold``: largest distance, m, of the ego centre from the slot centre."""
+    park_hold_yaw_deg: float = 0.5
+    """``park_hold``: largest heading error against the slot axis, degrees."""
+    park_hold_speed: float = 0.5
+    """``park_hold``: largest |speed|, m/s, at which the hold brakes (a full brake stops 0.5 m/s in 0.03 m)."""
 
     # --- Losses -------------------------------------------------------------------------------------------
     hold_loss_weight: float = 1.0
@@ -492,6 +507,11 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 "obstacle_brake_margin_m, obstacle_brake_reaction_s and obstacle_brake_extra_m must be finite and "
                 f">= 0, got {brake}"
+            )
+        hold = (self.park_hold_radius_m, self.park_hold_yaw_deg, self.park_hold_speed)
+        if not all(math.isfinite(v) and v > 0 for v in hold):
+            raise ValueError(
+                f"park_hold_radius_m, park_hold_yaw_deg and park_hold_speed must be finite and > 0, got {hold}"
             )
         if self.obstacle_brake and self.perception != "bev_gt":
             raise ValueError(

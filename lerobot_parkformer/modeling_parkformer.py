@@ -896,7 +896,24 @@ class ParkformerPolicy(PreTrainedPolicy):
                 action = self._guard_resume(batch, memory, action, held, kwargs.get("generator"), mirror_rows)
         if self.config.obstacle_brake:
             action = self._obstacle_brake(batch, action)
+        if self.config.park_hold:
+            action = self._park_hold(batch, action)
         return action
+
+    def _park_hold(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
+        """``park_hold``: (B, 3) -> (B, 3), a full brake for the rows whose car is slow and inside the hold's box
+        about the slot centre (read from the goal input: the slot in the ego frame, (B, 3) x, y m and yaw rad)."""
+        cfg = self.config
+        goal = batch[OBS_GOAL].float()
+        near = torch.linalg.vector_norm(goal[:, :2], dim=-1) <= cfg.park_hold_radius_m
+        yaw = torch.remainder(goal[:, 2] + math.pi, 2.0 * math.pi) - math.pi  # wrapped to [-pi, pi)
+        yaw = torch.minimum(yaw.abs(), math.pi - yaw.abs())  # against the slot axis, either way round
+        aligned = yaw <= math.radians(cfg.park_hold_yaw_deg)
+        slow = self._raw_state_entry(batch, 0, "park_hold").abs() <= cfg.park_hold_speed
+        hold = near & aligned & slow
+        held = action.clone()
+        held[hold, 0] = FULL_BRAKE
+        return held
 
     def _obstacle_brake(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
         """``obstacle_brake``: (B, 3) -> (B, 3), a full brake for the rows whose stopping arc meets a parked car or

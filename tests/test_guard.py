@@ -374,3 +374,48 @@ def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
     assert policy.select_action(obs)[:, 0].tolist() == [FULL_BRAKE, full, full, FULL_BRAKE]
     policy.config.obstacle_brake = False
     assert policy.select_action(obs)[:, 0].tolist() == [full] * 4
+
+
+def test_park_hold_brakes_a_slow_car_inside_its_box_about_the_slot_centre():
+    import math
+
+    from gym_parking.features import OBS_GOAL
+
+    with pytest.raises(ValueError, match="park_hold_radius_m"):
+        tiny_config(park_hold=True, park_hold_radius_m=0.0)
+    with pytest.raises(ValueError, match="finite and > 0"):
+        tiny_config(park_hold=True, park_hold_yaw_deg=float("nan"))
+    torch.manual_seed(0)
+    policy = ParkformerPolicy(tiny_config(park_hold=True)).eval()
+    tok = policy.model.tokenizer
+    lo, hi = tok.id_range(0)
+    with torch.no_grad():  # a network that always asks for full throttle
+        policy.model.decoder.head.bias[hi - 1] += 100.0
+    obs = observation(synthetic_batch(6, seed=7))
+    # Rows (goal = the slot in the ego frame): parked (0.2 m off, 0.3 deg, standing); the same rolling at
+    # 0.4 m/s; the same at 1 m/s (too fast); 0.4 m off (outside the radius); 1 deg off (outside the yaw); a car
+    # the other way round in the slot (180.3 deg: either way round counts).
+    goal = torch.tensor(
+        [
+            [0.2, 0.0, math.radians(0.3)],
+            [0.0, 0.2, math.radians(-0.3)],
+            [0.2, 0.0, 0.0],
+            [0.3, 0.27, 0.0],
+            [0.1, 0.0, math.radians(1.0)],
+            [-0.1, 0.1, math.radians(180.3)],
+        ]
+    )
+    obs[OBS_GOAL] = goal
+    obs[OBS_STATE][:, 0] = torch.tensor([0.0, 0.4, 1.0, 0.0, 0.0, -0.2])
+    policy.reset()
+    with pytest.raises(ValueError, match="park_hold"):  # the speed needs the state statistics
+        policy.select_action(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    policy.reset()
+    action = policy.select_action(obs)
+    full = float(tok.axis_values(0)[-1])
+    assert action[:, 0].tolist() == [FULL_BRAKE, FULL_BRAKE, full, full, full, FULL_BRAKE]
+    policy.config.park_hold = False
+    policy.reset()
+    torch.testing.assert_close(policy.select_action(obs)[:, 1:], action[:, 1:])  # the steer and gear are kept
+    assert policy.select_action(obs)[:, 0].tolist() == [full] * 6

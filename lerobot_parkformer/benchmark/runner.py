@@ -539,6 +539,8 @@ TEST_TIME_RULE_OPTIONS = ("pedestrian_guard_unstall_steps", "pedestrian_guard_pu
 """Options of ``pedestrian_guard`` a row's label names when they are on (non-zero)."""
 OBSTACLE_BRAKE_OPTIONS = ("obstacle_brake_margin_m", "obstacle_brake_reaction_s", "obstacle_brake_extra_m")
 """Settings of ``obstacle_brake`` a row's label names (the config's defaults where its ``config.json`` has none)."""
+PARK_HOLD_OPTIONS = ("park_hold_radius_m", "park_hold_yaw_deg", "park_hold_speed")
+"""Settings of ``park_hold`` a row's label names (the config's defaults where its ``config.json`` has none)."""
 STEER_MEAN_OPTIONS = {
     "steer_mean_window": None,
     "steer_mean_when_standing": True,
@@ -560,13 +562,19 @@ def guard_rule_of(policy_path: str | Path) -> str | None:
         parts += [
             f"{k.removeprefix('pedestrian_guard_')}={cfg[k]}" for k in TEST_TIME_RULE_OPTIONS if cfg.get(k)
         ]
-    if cfg.get("obstacle_brake"):
-        from ..configuration_parkformer import ParkformerConfig
+    from ..configuration_parkformer import ParkformerConfig
 
+    if cfg.get("obstacle_brake"):
         parts.append("obstacle_brake=True")
         parts += [
             f"{k.removeprefix('obstacle_')}={cfg.get(k, getattr(ParkformerConfig, k))}"
             for k in OBSTACLE_BRAKE_OPTIONS
+        ]
+    if cfg.get("park_hold"):
+        parts.append("park_hold=True")
+        parts += [
+            f"hold_{k.removeprefix('park_hold_')}={cfg.get(k, getattr(ParkformerConfig, k))}"
+            for k in PARK_HOLD_OPTIONS
         ]
     return ", ".join(parts) or None
 
