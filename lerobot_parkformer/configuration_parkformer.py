@@ -267,6 +267,11 @@ class ParkformerConfig(PreTrainedConfig):
     """``obstacle_brake``: seconds of travel at the current speed added to the braking distance."""
     obstacle_brake_extra_m: float = 0.1
     """``obstacle_brake``: metres added to the look-ahead (the whole look-ahead of a car about to pull away)."""
+    obstacle_brake_pedal_aware: bool = False
+    """``obstacle_brake`` (session 47, exploratory): the look-ahead also counts the speed the decoded throttle adds
+    over ``obstacle_brake_reaction_s`` where it pushes along the car's motion (the brake can act one step later
+    only: :func:`~lerobot_parkformer.guard.stopping_lengths` with ``throttle``); never shorter than without it.
+    False (the default): the current speed alone, as in session 46."""
     park_hold: bool = False
     """A test-time rule on top of the network, not in the paper (session 47, exploratory): a car whose centre is
     within ``park_hold_radius_m`` of the slot centre (the ``observation.goal`` input), whose heading is within

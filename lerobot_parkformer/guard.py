@@ -160,12 +160,26 @@ def arc_blocked(
 
 
 def stopping_lengths(
-    speed: np.ndarray, reaction_s: float, extra_m: float, params: VehicleParams | None = None
+    speed: np.ndarray,
+    reaction_s: float,
+    extra_m: float,
+    params: VehicleParams | None = None,
+    throttle: np.ndarray | None = None,
 ) -> np.ndarray:
     """(B,) metres a car at ``speed`` (B,) m/s covers before it stands if it starts a full brake ``reaction_s``
     from now, plus ``extra_m``: |v| t + v^2 / (2 max_brake) + extra. The obstacle brake's look-ahead: the brake
     acts within the step it is commanded in, and ``reaction_s`` covers a step that passes before the test sees the
-    hazard (the raster's cells are 0.31 m apart)."""
+    hazard (the raster's cells are 0.31 m apart).
+
+    With ``throttle`` (B,) in [0, 1], the pedal that pushes each car along its motion over those ``reaction_s``
+    (0 where it coasts or brakes), the car speeds up to v1 = |v| + throttle max_accel t first: (|v| + v1) / 2 t +
+    v1^2 / (2 max_brake) + extra, never shorter than without it."""
     params = params or VehicleParams()
     v = np.abs(np.asarray(speed, dtype=float))
-    return v * reaction_s + v * v / (2.0 * params.max_brake) + extra_m
+    v1 = v
+    if throttle is not None:
+        push = np.clip(np.asarray(throttle, dtype=float), 0.0, 1.0)
+        if push.shape != v.shape:
+            raise ValueError(f"throttle must have the speed's shape {v.shape}, got {push.shape}")
+        v1 = v + push * params.max_accel * reaction_s
+    return (v + v1) / 2.0 * reaction_s + v1 * v1 / (2.0 * params.max_brake) + extra_m

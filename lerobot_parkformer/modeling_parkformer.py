@@ -925,8 +925,18 @@ class ParkformerPolicy(PreTrainedPolicy):
         if not rows.any():
             return action
         reverse = torch.where(moving, speed < 0.0, action[:, 2] > 0.5)
+        throttle = None
+        if cfg.obstacle_brake_pedal_aware:
+            # The pedal pushes in the engaged gear (which changes only at a standstill, to the decoded one).
+            engaged = self._raw_state_entry(batch, GEAR_STATE_INDEX, "obstacle_brake_pedal_aware") > 0.5
+            along = ~moving | (engaged == reverse)
+            throttle = torch.where(along, action[:, 0].clamp(min=0.0), torch.zeros_like(speed))
+            throttle = throttle.detach().cpu().double().numpy()
         length = stopping_lengths(
-            speed.detach().cpu().double().numpy(), cfg.obstacle_brake_reaction_s, cfg.obstacle_brake_extra_m
+            speed.detach().cpu().double().numpy(),
+            cfg.obstacle_brake_reaction_s,
+            cfg.obstacle_brake_extra_m,
+            throttle=throttle,
         )
         hit = self._arc_blocked(
             batch, rows, reverse, length, cfg.obstacle_brake_margin_m, "obstacle_brake", 0.05

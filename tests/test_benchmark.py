@@ -412,6 +412,14 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
     assert guard_rule_of(braked) == (
         "obstacle_brake=True, brake_margin_m=0.2, brake_reaction_s=0.1, brake_extra_m=0.1"
     )
+    aware = _checkpoint_with(
+        tiny_checkpoint,
+        tmp_path / "aware",
+        perception="bev_gt",
+        obstacle_brake=True,
+        obstacle_brake_pedal_aware=True,
+    )
+    assert guard_rule_of(aware).endswith("brake_extra_m=0.1, brake_pedal_aware=True")
     held = _checkpoint_with(tiny_checkpoint, tmp_path / "held", park_hold=True, park_hold_yaw_deg=1.0)
     assert guard_rule_of(held) == "park_hold=True, hold_radius_m=0.3, hold_yaw_deg=1.0, hold_speed=0.5"
     meaned = _checkpoint_with(

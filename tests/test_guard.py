@@ -323,6 +323,12 @@ def test_stopping_lengths_and_per_car_arc_lengths():
     np.testing.assert_allclose(
         got, [0.1, 0.2 + 4.0 / (2 * car.max_brake) + 0.1, 0.2 + 4.0 / (2 * car.max_brake) + 0.1]
     )
+    # A pedal along the motion adds the speed it gains over the reaction time before the brake; none at 0.
+    push = stopping_lengths(np.array([2.0, 2.0]), 0.1, 0.1, car, throttle=np.array([1.0, 0.0]))
+    v1 = 2.0 + car.max_accel * 0.1
+    np.testing.assert_allclose(push, [(2.0 + v1) / 2 * 0.1 + v1**2 / (2 * car.max_brake) + 0.1, got[1]])
+    with pytest.raises(ValueError, match="throttle"):
+        stopping_lengths(np.zeros(2), 0.1, 0.1, car, throttle=np.zeros(3))
     xs, ys = BEV_GT_SPEC.cell_centres()
     ahead = _boxes_raster(BEV_GT_SPEC, [(car.length / 2.0 + 1.0, car.length / 2.0 + 5.0, -1.0, 1.0)], batch=3)
     # One length each: 0.5 m stops short of the car 1.0 m ahead, 1.5 m reaches it; an arc shorter than one step
@@ -419,3 +425,37 @@ def test_park_hold_brakes_a_slow_car_inside_its_box_about_the_slot_centre():
     policy.reset()
     torch.testing.assert_close(policy.select_action(obs)[:, 1:], action[:, 1:])  # the steer and gear are kept
     assert policy.select_action(obs)[:, 0].tolist() == [full] * 6
+
+
+def test_pedal_aware_obstacle_brake_counts_the_speed_a_throttle_along_the_motion_adds():
+    from gym_parking.rig import BEV_CLASSES
+
+    torch.manual_seed(0)
+    # A reaction time of 1 s makes the difference larger than the tiny config's 0.625 m cells: at 2 m/s the plain
+    # look-ahead is 2 + 0.4 + 0.1 = 2.5 m; under full throttle (2.5 m/s^2 for 1 s) it is 3.25 + 2.025 + 0.1 m.
+    cfg = tiny_config(perception="bev_gt", obstacle_brake=True, obstacle_brake_reaction_s=1.0)
+    policy = ParkformerPolicy(cfg).eval()
+    tok = policy.model.tokenizer
+    lo, hi = tok.id_range(0)
+    with torch.no_grad():  # a network that always asks for full throttle in forward gear
+        policy.model.decoder.head.bias[hi - 1] += 100.0
+        policy.model.decoder.head.bias[tok.offsets[2]] += 100.0
+    obs = observation(synthetic_batch(2, seed=5))
+    # Both cars roll forward at 2 m/s towards a car 4 m past the bumper; the first in forward gear (the throttle
+    # pushes it on), the second still in reverse gear (the throttle slows it).
+    obs[OBS_STATE][:, 0] = 2.0
+    obs[OBS_STATE][:, 2] = 0.0
+    obs[OBS_STATE][:, 3] = torch.tensor([0.0, 1.0])
+    spec, front = cfg.bev_spec, VehicleParams().length / 2.0
+    bev = torch.zeros(2, len(BEV_CLASSES), *spec.shape)
+    bev[:, BEV_CLASSES.index("vehicle")] = torch.from_numpy(
+        _boxes_raster(spec, [(front + 4.0, 9.0, -1, 1)])[0]
+    )
+    obs["observation.bev"] = bev
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    full = float(tok.axis_values(0)[-1])
+    policy.reset()
+    assert policy.select_action(obs)[:, 0].tolist() == [full, full]
+    policy.config.obstacle_brake_pedal_aware = True
+    policy.reset()
+    assert policy.select_action(obs)[:, 0].tolist() == [FULL_BRAKE, full]

@@ -570,6 +570,8 @@ def guard_rule_of(policy_path: str | Path) -> str | None:
             f"{k.removeprefix('obstacle_')}={cfg.get(k, getattr(ParkformerConfig, k))}"
             for k in OBSTACLE_BRAKE_OPTIONS
         ]
+        if cfg.get("obstacle_brake_pedal_aware"):
+            parts.append("brake_pedal_aware=True")
     if cfg.get("park_hold"):
         parts.append("park_hold=True")
         parts += [
