@@ -65,7 +65,12 @@ def probe(checkpoint: Path, scenario: str, every: int, overrides: dict) -> dict:
         "scenario": scenario,
         "settings": {
             k: getattr(policy.config, k)
-            for k in ("obstacle_brake_margin_m", "obstacle_brake_reaction_s", "obstacle_brake_extra_m")
+            for k in (
+                "obstacle_brake_margin_m",
+                "obstacle_brake_reaction_s",
+                "obstacle_brake_extra_m",
+                "obstacle_brake_pedal_aware",
+            )
         },  # fmt: skip
         "runs": len(per_run),
         "steps": steps,
@@ -84,6 +89,7 @@ def main() -> None:
     p.add_argument("--margin", type=float, help="obstacle_brake_margin_m (default: the checkpoint's)")
     p.add_argument("--reaction", type=float, help="obstacle_brake_reaction_s")
     p.add_argument("--extra", type=float, help="obstacle_brake_extra_m")
+    p.add_argument("--pedal-aware", action="store_true", help="obstacle_brake_pedal_aware=True")
     p.add_argument("--output", type=Path)
     args = p.parse_args()
     names = {
@@ -92,6 +98,8 @@ def main() -> None:
         "extra": "obstacle_brake_extra_m",
     }
     overrides = {names[k]: getattr(args, k) for k in names if getattr(args, k) is not None}
+    if args.pedal_aware:
+        overrides["obstacle_brake_pedal_aware"] = True
     out = probe(args.checkpoint, args.scenario, args.every, overrides)
     summary = {k: v for k, v in out.items() if k != "per_run"}
     print(json.dumps(summary, indent=2))
