@@ -339,6 +339,18 @@ def test_stopping_lengths_and_per_car_arc_lengths():
     np.testing.assert_array_equal(got, [False, True, False])
 
 
+def _full_throttle_forward_policy(cfg: ParkformerConfig) -> ParkformerPolicy:
+    """A seeded tiny policy whose network always asks for full throttle in forward gear."""
+    torch.manual_seed(0)
+    policy = ParkformerPolicy(cfg).eval()
+    tok = policy.model.tokenizer
+    _, hi = tok.id_range(0)
+    with torch.no_grad():
+        policy.model.decoder.head.bias[hi - 1] += 100.0
+        policy.model.decoder.head.bias[tok.offsets[2]] += 100.0
+    return policy
+
+
 def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
     from gym_parking.rig import BEV_CLASSES
 
@@ -346,14 +358,9 @@ def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
         tiny_config(obstacle_brake=True)
     with pytest.raises(ValueError, match="finite and >= 0"):
         tiny_config(perception="bev_gt", obstacle_brake=True, obstacle_brake_margin_m=-0.1)
-    torch.manual_seed(0)
     cfg = tiny_config(perception="bev_gt", obstacle_brake=True)
-    policy = ParkformerPolicy(cfg).eval()
+    policy = _full_throttle_forward_policy(cfg)
     tok = policy.model.tokenizer
-    lo, hi = tok.id_range(0)
-    with torch.no_grad():  # a network that always asks for full throttle in forward gear
-        policy.model.decoder.head.bias[hi - 1] += 100.0
-        policy.model.decoder.head.bias[tok.offsets[2]] += 100.0
     obs = observation(synthetic_batch(4, seed=5))
     # Rows: 2 m/s forward towards a car 0.3 m past the bumper (its first cell centre 0.46 m past it, on this
     # 0.625 m grid); the same with the car 3 m past it; reversing at 1 m/s away from a car 0.3 m ahead; standing
@@ -430,16 +437,11 @@ def test_park_hold_brakes_a_slow_car_inside_its_box_about_the_slot_centre():
 def test_pedal_aware_obstacle_brake_counts_the_speed_a_throttle_along_the_motion_adds():
     from gym_parking.rig import BEV_CLASSES
 
-    torch.manual_seed(0)
     # A reaction time of 1 s makes the difference larger than the tiny config's 0.625 m cells: at 2 m/s the plain
     # look-ahead is 2 + 0.4 + 0.1 = 2.5 m; under full throttle (2.5 m/s^2 for 1 s) it is 3.25 + 2.025 + 0.1 m.
     cfg = tiny_config(perception="bev_gt", obstacle_brake=True, obstacle_brake_reaction_s=1.0)
-    policy = ParkformerPolicy(cfg).eval()
+    policy = _full_throttle_forward_policy(cfg)
     tok = policy.model.tokenizer
-    lo, hi = tok.id_range(0)
-    with torch.no_grad():  # a network that always asks for full throttle in forward gear
-        policy.model.decoder.head.bias[hi - 1] += 100.0
-        policy.model.decoder.head.bias[tok.offsets[2]] += 100.0
     obs = observation(synthetic_batch(2, seed=5))
     # Both cars roll forward at 2 m/s towards a car 4 m past the bumper; the first in forward gear (the throttle
     # pushes it on), the second still in reverse gear (the throttle slows it).
