@@ -696,7 +696,7 @@ def saved_state_stats(checkpoint: Path) -> tuple[Tensor, Tensor]:
             f"{checkpoint} has no policy_preprocessor.json: the raw observation.state statistics that the "
             'options reading raw state entries (decoding="sample_standing", steer_mean_when_standing=False, '
             "steer_mean_in_forward=False, the pedestrian guard, arc_hazard_input, the mirror ensemble, the "
-            "obstacle brake) need come from a local checkpoint folder "
+            "obstacle brake, the park hold) need come from a local checkpoint folder "
             "written by lerobot-train"
         )
     steps = json.loads(spec.read_text()).get("steps", [])
