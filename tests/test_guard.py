@@ -398,12 +398,8 @@ def test_park_hold_brakes_a_slow_car_inside_its_box_about_the_slot_centre():
         tiny_config(park_hold=True, park_hold_radius_m=0.0)
     with pytest.raises(ValueError, match="finite and > 0"):
         tiny_config(park_hold=True, park_hold_yaw_deg=float("nan"))
-    torch.manual_seed(0)
-    policy = ParkformerPolicy(tiny_config(park_hold=True)).eval()
+    policy = _full_throttle_forward_policy(tiny_config(park_hold=True))
     tok = policy.model.tokenizer
-    lo, hi = tok.id_range(0)
-    with torch.no_grad():  # a network that always asks for full throttle
-        policy.model.decoder.head.bias[hi - 1] += 100.0
     obs = observation(synthetic_batch(6, seed=7))
     # Rows (goal = the slot in the ego frame): parked (0.2 m off, 0.3 deg, standing); the same rolling at
     # 0.4 m/s; the same at 1 m/s (too fast); 0.4 m off (outside the radius); 1 deg off (outside the yaw); a car
