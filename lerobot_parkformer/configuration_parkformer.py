@@ -251,6 +251,11 @@ class ParkformerConfig(PreTrainedConfig):
     ``perception="bev_gt"``, whose input raster it reads. 0 (the default): off."""
     pedestrian_guard_pullaway_margin_m: float = 0.1
     """Clearance, m, the pull-away check keeps between the swept outline and the BEV's occupied cell centres."""
+    pedestrian_guard_lookahead_m: float = 0.0
+    """Exploratory (session 48): with L > 0 the guard checks L m of arc plus the car's stopping length at its speed
+    (one control step and a full brake: :func:`~lerobot_parkformer.guard.guard_lookaheads`), at most the expert's
+    6 m, instead of the expert's 6 m for every car. A standing car checks L m: session 47's street timeouts were
+    standing cars held for seconds by a walker 3-6 m along the arc. 0 (the default): the expert's 6 m."""
     obstacle_brake: bool = False
     """A test-time rule on top of the network, not in the paper (session 46, exploratory; an automatic emergency
     brake): on every selected control, a car that moves (|speed| >= ``standstill_speed``, swept in the direction
@@ -488,6 +493,13 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 "pedestrian_guard_unstall_steps > 0 forces pull-aways through the resume of "
                 f"pedestrian_guard='arc_resume', got pedestrian_guard={self.pedestrian_guard!r}"
+            )
+        lookahead = self.pedestrian_guard_lookahead_m
+        if not math.isfinite(lookahead) or lookahead < 0:
+            raise ValueError(f"pedestrian_guard_lookahead_m must be finite and >= 0, got {lookahead}")
+        if lookahead > 0 and self.pedestrian_guard == "none":
+            raise ValueError(
+                "pedestrian_guard_lookahead_m > 0 sets the guard's look-ahead, got pedestrian_guard='none'"
             )
         if self.pedestrian_guard_margin_m < 0:
             raise ValueError(f"pedestrian_guard_margin_m must be >= 0, got {self.pedestrian_guard_margin_m}")

@@ -15,6 +15,8 @@ action always give the same guarded action.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import torch
 from torch import Tensor
@@ -25,6 +27,8 @@ from gym_parking.vehicle import VehicleParams
 
 FULL_BRAKE = -1.0
 """The pedal the guard commands (the env's full brake, the lowest throttle_brake bin)."""
+GUARD_REACTION_S = 0.1
+"""One control step at the env's 10 Hz: the time a car drives on before the guard's next test can brake it."""
 
 
 def arc_hazards(
@@ -34,6 +38,7 @@ def arc_hazards(
     reverse: np.ndarray,
     params: VehicleParams | None = None,
     config: YieldConfig | None = None,
+    lookahead: np.ndarray | None = None,
 ) -> np.ndarray:
     """Whether the expert's arc test finds a pedestrian on each car's arc -> (B,) bool.
 
@@ -43,9 +48,18 @@ def arc_hazards(
         reverse: (B,) bool, the gear the control asks for.
         params: the car (the env's default car when None). config: the test's horizon, lookahead and margin
             (the expert's defaults when None).
+        lookahead: (B,) metres of arc checked for each car, in place of ``config.lookahead`` (None: that one).
     """
     params = params or VehicleParams()
     guard = PedestrianGuard(params, config)
+    if lookahead is None:
+        lengths = np.full(len(speed), guard.cfg.lookahead)
+    else:
+        lengths = np.asarray(lookahead, dtype=float)
+        if lengths.shape != (len(speed),) or not np.all(np.isfinite(lengths)) or np.any(lengths <= 0):
+            raise ValueError(
+                f"arc_hazards: lookahead must be ({len(speed)},) finite metres > 0, got {lengths.tolist()}"
+            )
     # The pedestrian history is in the frame of the ego centre, so the centre is the origin here.
     centre = (0.0, 0.0, 0.0)
     rear = centre_to_rear(*centre, params.rear_axle_offset)
@@ -57,7 +71,7 @@ def arc_hazards(
             float(wheel_angle[b]),
             bool(reverse[b]),
             params.wheelbase,
-            guard.cfg.lookahead,
+            float(lengths[b]),
         )
         out[b] = guard.hazard(pedestrians[b], centre, swept, times)
     return out
@@ -70,12 +84,14 @@ def guard_actions(
     wheel_angle: Tensor,
     params: VehicleParams | None = None,
     config: YieldConfig | None = None,
+    lookahead: np.ndarray | None = None,
 ) -> tuple[Tensor, Tensor]:
     """Full brake where the arc test finds a pedestrian and the car would move.
 
     Args:
         actions: (B, 3) decoded controls in env units [throttle_brake, steer, reverse].
         pedestrians: (B, K, H, 7) raw pedestrian history. speed, wheel_angle: (B,) raw state (m/s, rad).
+        lookahead: (B,) metres of arc checked for each car (None: ``config.lookahead``, the expert's 6 m).
     Returns:
         (guarded actions (B, 3), held (B,) bool: the rows whose pedal the guard replaced).
     """
@@ -90,6 +106,7 @@ def guard_actions(
         reverse.cpu().numpy(),
         params,
         config,
+        lookahead,
     )
     # The car would move: a pedal above full brake (coasting rolls on too), or it is still rolling.
     would_move = (actions[:, 0] > FULL_BRAKE + 1e-6) | (speed.abs() >= params.standstill_speed)
@@ -97,6 +114,19 @@ def guard_actions(
     guarded = actions.clone()
     guarded[held, 0] = FULL_BRAKE
     return guarded, held
+
+
+def guard_lookaheads(
+    speed: np.ndarray, base_m: float, params: VehicleParams | None = None, config: YieldConfig | None = None
+) -> np.ndarray:
+    """``pedestrian_guard_lookahead_m``: (B,) metres of arc the pedestrian guard checks for cars at ``speed`` (B,)
+    m/s: ``base_m`` plus the car's stopping length (:func:`stopping_lengths` over one control step,
+    :data:`GUARD_REACTION_S`), at most the expert's look-ahead (``config.lookahead``, 6 m). A standing car checks
+    ``base_m`` only: it covers a few centimetres in its next step, and the test runs again on every step."""
+    if not math.isfinite(base_m) or base_m <= 0:
+        raise ValueError(f"guard_lookaheads: base_m must be finite and > 0, got {base_m}")
+    cap = (config or YieldConfig()).lookahead
+    return np.minimum(base_m + stopping_lengths(speed, GUARD_REACTION_S, 0.0, params), cap)
 
 
 def arc_blocked(

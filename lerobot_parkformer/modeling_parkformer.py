@@ -50,7 +50,7 @@ from gym_parking.rig import BEV_CLASSES
 from gym_parking.vehicle import VehicleParams
 
 from .configuration_parkformer import ParkformerConfig
-from .guard import FULL_BRAKE, arc_blocked, arc_hazards, guard_actions, stopping_lengths
+from .guard import FULL_BRAKE, arc_blocked, arc_hazards, guard_actions, guard_lookaheads, stopping_lengths
 from .layers import MLP, ConvBNReLU, CrossAttentionBlock, sincos_1d, sincos_2d
 from .lss import (
     IMAGE_STRIDE,
@@ -1051,12 +1051,14 @@ class ParkformerPolicy(PreTrainedPolicy):
             raise ValueError(f"{needed_by} needs '{OBS_PEDESTRIANS}' in the batch")
         speed = self._raw_state_entry(batch, 0, needed_by)
         wheel = self._raw_state_entry(batch, STEER_STATE_INDEX, needed_by)
+        config = YieldConfig(margin=self.config.pedestrian_guard_margin_m)
+        lookahead = None
+        if self.config.pedestrian_guard_lookahead_m > 0:
+            lookahead = guard_lookaheads(
+                speed.detach().cpu().double().numpy(), self.config.pedestrian_guard_lookahead_m, config=config
+            )
         return guard_actions(
-            actions,
-            batch[OBS_PEDESTRIANS],
-            speed,
-            wheel,
-            config=YieldConfig(margin=self.config.pedestrian_guard_margin_m),
+            actions, batch[OBS_PEDESTRIANS], speed, wheel, config=config, lookahead=lookahead
         )
 
     @torch.no_grad()

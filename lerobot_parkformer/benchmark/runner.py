@@ -535,7 +535,11 @@ def training_budget_of(policy_path: str | Path) -> str | None:
     return f"{steps} steps x batch {cfg.get('batch_size')}" + (f" on {ds}" if ds else "")
 
 
-TEST_TIME_RULE_OPTIONS = ("pedestrian_guard_unstall_steps", "pedestrian_guard_pullaway_check_m")
+TEST_TIME_RULE_OPTIONS = (
+    "pedestrian_guard_unstall_steps",
+    "pedestrian_guard_pullaway_check_m",
+    "pedestrian_guard_lookahead_m",
+)
 """Options of ``pedestrian_guard`` a row's label names when they are on (non-zero)."""
 OBSTACLE_BRAKE_OPTIONS = ("obstacle_brake_margin_m", "obstacle_brake_reaction_s", "obstacle_brake_extra_m")
 """Settings of ``obstacle_brake`` a row's label names (the config's defaults where its ``config.json`` has none)."""
