@@ -383,6 +383,10 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
         pedestrian_guard="arc_resume",
         pedestrian_guard_unstall_steps=10,
     )
+    shorter = _checkpoint_with(
+        tiny_checkpoint, tmp_path / "shorter", pedestrian_guard="arc", pedestrian_guard_lookahead_m=2.0
+    )
+    assert guard_rule_of(shorter) == "pedestrian_guard='arc', lookahead_m=2.0"
     fed = _checkpoint_with(tiny_checkpoint, tmp_path / "fed", arc_hazard_input=True, arc_hazard_lr_scale=30.0)
     rule, inputs = guard_rule_of(guarded), hand_made_inputs_of(fed)
     assert rule == "pedestrian_guard='arc_resume', unstall_steps=10"

@@ -7,7 +7,14 @@ import torch
 from gym_parking.features import MAX_PEDESTRIANS, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURES, PED_HISTORY
 from gym_parking.vehicle import VehicleParams
 from lerobot_parkformer import ParkformerConfig, ParkformerPolicy
-from lerobot_parkformer.guard import FULL_BRAKE, arc_blocked, arc_hazards, guard_actions, stopping_lengths
+from lerobot_parkformer.guard import (
+    FULL_BRAKE,
+    arc_blocked,
+    arc_hazards,
+    guard_actions,
+    guard_lookaheads,
+    stopping_lengths,
+)
 from lerobot_parkformer.testing import observation, synthetic_batch, tiny_config
 
 
@@ -457,3 +464,46 @@ def test_pedal_aware_obstacle_brake_counts_the_speed_a_throttle_along_the_motion
     policy.config.obstacle_brake_pedal_aware = True
     policy.reset()
     assert policy.select_action(obs)[:, 0].tolist() == [FULL_BRAKE, full]
+
+
+def test_guard_lookahead_is_l_m_plus_the_stopping_length_and_frees_a_car_from_a_far_walker():
+    # The look-ahead: L m standing; at 2 m/s L + 0.2 (one 0.1 s step) + 0.4 (2^2 / (2 x 5 m/s^2)); never past 6 m.
+    got = guard_lookaheads(np.array([0.0, -2.0, 2.0]), 2.0)
+    np.testing.assert_allclose(got, [2.0, 2.6, 2.6])
+    assert guard_lookaheads(np.array([2.0]), 5.9)[0] == pytest.approx(6.0)
+    for bad in (0.0, float("nan")):
+        with pytest.raises(ValueError, match="base_m"):
+            guard_lookaheads(np.zeros(1), bad)
+    # A walker standing 6 m ahead of the centre is on the expert's 6 m arc and beyond a 2 m one (the bumper is
+    # 2.3 m ahead of the centre: a 2 m arc takes it to 4.3 m, 1.7 m short of the walker).
+    far = _walker(6.0, 0.0, batch=2)
+    standing = np.zeros(2)
+    assert arc_hazards(far, standing, standing, np.zeros(2, bool)).tolist() == [True, True]
+    short = arc_hazards(far, standing, standing, np.zeros(2, bool), lookahead=np.array([6.0, 2.0]))
+    assert short.tolist() == [True, False]
+    with pytest.raises(ValueError, match="lookahead"):
+        arc_hazards(far, standing, standing, np.zeros(2, bool), lookahead=np.array([2.0]))
+    with pytest.raises(ValueError, match="lookahead"):
+        arc_hazards(far, standing, standing, np.zeros(2, bool), lookahead=np.array([2.0, 0.0]))
+    # The policy option: the standing, full-throttle car is held by the 6 m test and let go by the 2 m one.
+    with pytest.raises(ValueError, match="finite and >= 0"):
+        tiny_config(pedestrian_guard="arc", pedestrian_guard_lookahead_m=-1.0)
+    with pytest.raises(ValueError, match="pedestrian_guard='none'"):
+        tiny_config(pedestrian_guard_lookahead_m=2.0)
+    policy = _full_throttle_forward_policy(tiny_config(pedestrian_guard="arc"))
+    full = float(policy.model.tokenizer.axis_values(0)[-1])
+    obs = observation(synthetic_batch(2, seed=3))
+    obs[OBS_STATE][:, 0] = 0.0  # standing, wheels straight
+    obs[OBS_STATE][:, 2] = 0.0
+    obs[OBS_PEDESTRIANS] = torch.from_numpy(far)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    policy.reset()
+    assert policy.select_action(obs)[:, 0].tolist() == [FULL_BRAKE, FULL_BRAKE]
+    policy.config.pedestrian_guard_lookahead_m = 2.0
+    policy.reset()
+    assert policy.select_action(obs)[:, 0].tolist() == [full, full]
+    # Rolling at 2 m/s the look-ahead grows to 2.6 m: the walker is 1.1 m past its end and the car drives on;
+    # at 4 m/s (2 + 0.4 + 1.6 = 4 m of arc) the walker is on it again.
+    obs[OBS_STATE][:, 0] = torch.tensor([2.0, 4.0])
+    policy.reset()
+    assert policy.select_action(obs)[:, 0].tolist() == [full, FULL_BRAKE]
