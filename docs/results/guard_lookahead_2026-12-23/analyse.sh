@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Session 48's paired readings (addenda 53-56): the guard's 2 m look-ahead (pedestrian_guard_lookahead_m) on the
+# stack's four seeds' streets (smdgohl, smcgohl, smagohl, smbgohl against smdgoh, smcgoh, smagoh, smbgoh), the
+# brake's 0.2 s reaction on top (smdgohlr against smdgohl), and the look-ahead under the lot-only ensemble
+# (smdgohml, smcgohml against smdgohm, smcgohm). From the repo root, venv active:
+#   bash docs/results/guard_lookahead_2026-12-23/analyse.sh
+set -euo pipefail
+D=docs/results/guard_lookahead_2026-12-23
+PH=docs/results/park_hold_2026-12-23
+source docs/results/pair.sh
+pair smdgoh_smdgohl_parallel "$PH/table_smdgoh_parallel.json.gz" "$D/table_smdgohl_parallel.json.gz"
+pair smdgohl_smdgohlr_parallel "$D/table_smdgohl_parallel.json.gz" "$D/table_smdgohlr_parallel.json.gz"
+pair smcgoh_smcgohl_parallel "$PH/table_smcgoh_parallel.json.gz" "$D/table_smcgohl_parallel.json.gz"
+pair smagoh_smagohl_parallel "$PH/table_smagoh_parallel.json.gz" "$D/table_smagohl_parallel.json.gz"
+pair smbgoh_smbgohl_parallel "$PH/table_smbgoh_parallel.json.gz" "$D/table_smbgohl_parallel.json.gz"
+pair smdgohm_smdgohml_perpendicular "$PH/table_smdgohm_perpendicular.json.gz" "$D/table_smdgohml_perpendicular.json.gz"
+pair smcgohm_smcgohml_perpendicular "$PH/table_smcgohm_perpendicular.json.gz" "$D/table_smcgohml_perpendicular.json.gz"
+# What each street row hit and where its failures are (slot 5's starts 3-5 are the planter's).
+python - "$D"/table_*_parallel.json.gz <<'PY'
+import collections, gzip, json, sys
+for f in sys.argv[1:]:
+    row = next(iter(next(iter(json.load(gzip.open(f))["scenarios"].values()))["rows"].items()))
+    name, runs = row[0], row[1]["runs"]
+    where = collections.Counter()
+    for r in runs:
+        if not r["success"]:
+            slot = f"slot {r['target_slot']}" + (" starts 3-5" if r["target_slot"] == 5 and r["start_pose_index"] in (3, 4, 5) else "")
+            where[(slot, r["termination"], "+".join(r["collided_with"]))] += 1
+    print(f"{name:10s}", dict(sorted(where.items())))
+PY
+# The lot-only ensemble leaves the street alone: runs whose outcome, final pose or time differ (addendum 56).
+python - "$D/table_smdgohl_parallel.json.gz" "$D/table_smdgohml_parallel.json.gz" <<'PY'
+import gzip, json, sys
+a, b = ({r["seed"]: r for r in next(iter(next(iter(json.load(gzip.open(f))["scenarios"].values()))["rows"].values()))["runs"]}
+        for f in sys.argv[1:3])
+keys = ("termination", "final_pose", "elapsed_time")
+print("smdgohl vs smdgohml street: runs differing", sum(any(a[s][k] != b[s][k] for k in keys) for s in a), "of", len(a))
+PY
