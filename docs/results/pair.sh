@@ -1,4 +1,4 @@
-# Sourced by the session folders' analyse.sh (sessions 45-46): pair NAME A B writes $D/paired_NAME.json (run-for-run
+# Sourced by the session folders' analyse.sh (sessions 45-48): pair NAME A B writes $D/paired_NAME.json (run-for-run
 # outcomes, sign test) and $D/heading_NAME.json (heading errors, Wilcoxon) for two benchmark tables, and prints one line.
 pair() {
     python docs/results/pedestrian_guard_2026-12-22/paired.py "$2" "$3" --json "$D/paired_$1.json" > /dev/null
@@ -10,5 +10,19 @@ b, w = h["b"], h["paired_on_both_parked"]
 print(f"{sys.argv[3]:32s} won {p['b_parks_a_not']:3d} lost {p['a_parks_b_not']:3d} sign p {p['sign_test_p']:.2g} | "
       f"OE {h['a']['OE']:.3f} -> {b['OE']:.3f} signed {h['a']['signed_mean']:+.3f} -> {b['signed_mean']:+.3f} "
       f"| |err| Wilcoxon p {w['abs_heading_error_b_minus_a']['p']:.1g} (n {w['n']})")
+PY
+}
+# same_runs LABEL A B prints how many runs of two benchmark tables (json or json.gz, one scenario, one row each) differ
+# in outcome, final pose or time: 0 where the change between them cannot reach that scenario (session 47-48's check
+# that the lot-only mirror ensemble leaves the street alone).
+same_runs() {
+    python - "$2" "$3" "$1" <<'PY'
+import gzip, json, sys
+def runs(path):
+    table = json.load(gzip.open(path) if path.endswith(".gz") else open(path))
+    return {r["seed"]: r for r in next(iter(next(iter(table["scenarios"].values()))["rows"].values()))["runs"]}
+a, b = runs(sys.argv[1]), runs(sys.argv[2])
+keys = ("termination", "final_pose", "elapsed_time")
+print(f"{sys.argv[3]}: runs differing", sum(any(a[s][k] != b[s][k] for k in keys) for s in a), "of", len(a))
 PY
 }

@@ -29,10 +29,4 @@ for f in sys.argv[1:]:
     print(f"{name:10s}", dict(sorted(where.items())))
 PY
 # The lot-only ensemble leaves the street alone: runs whose outcome, final pose or time differ (addendum 56).
-python - "$D/table_smdgohl_parallel.json.gz" "$D/table_smdgohml_parallel.json.gz" <<'PY'
-import gzip, json, sys
-a, b = ({r["seed"]: r for r in next(iter(next(iter(json.load(gzip.open(f))["scenarios"].values()))["rows"].values()))["runs"]}
-        for f in sys.argv[1:3])
-keys = ("termination", "final_pose", "elapsed_time")
-print("smdgohl vs smdgohml street: runs differing", sum(any(a[s][k] != b[s][k] for k in keys) for s in a), "of", len(a))
-PY
+same_runs "smdgohl vs smdgohml street" "$D/table_smdgohl_parallel.json.gz" "$D/table_smdgohml_parallel.json.gz"

@@ -20,10 +20,4 @@ pair smbg_smbgoh_perpendicular "$SM/table_smbg_perpendicular.json.gz" "$D/table_
 pair smbg_smbgoh_parallel "$SR/table_smbg_parallel.json.gz" "$D/table_smbgoh_parallel.json.gz"
 pair smcgoh_smcgohm_perpendicular "$D/table_smcgoh_perpendicular.json.gz" "$D/table_smcgohm_perpendicular.json.gz"
 # The lot-only ensemble leaves the street alone: runs whose outcome, final pose or time differ (addendum 52).
-python - "$D/table_smdgoh_parallel.json.gz" "$D/table_smdgohm_parallel.json.gz" <<'PY'
-import gzip, json, sys
-a, b = ({r["seed"]: r for r in next(iter(next(iter(json.load(gzip.open(f))["scenarios"].values()))["rows"].values()))["runs"]}
-        for f in sys.argv[1:3])
-keys = ("termination", "final_pose", "elapsed_time")
-print("smdgoh vs smdgohm street: runs differing", sum(any(a[s][k] != b[s][k] for k in keys) for s in a), "of", len(a))
-PY
+same_runs "smdgoh vs smdgohm street" "$D/table_smdgoh_parallel.json.gz" "$D/table_smdgohm_parallel.json.gz"
