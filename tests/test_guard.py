@@ -475,7 +475,7 @@ def test_guard_lookahead_is_l_m_plus_the_stopping_length_and_frees_a_car_from_a_
         with pytest.raises(ValueError, match="base_m"):
             guard_lookaheads(np.zeros(1), bad)
     # A walker standing 6 m ahead of the centre is on the expert's 6 m arc and beyond a 2 m one (the bumper is
-    # 2.3 m ahead of the centre: a 2 m arc takes it to 4.3 m, 1.7 m short of the walker).
+    # 2.35 m ahead of the centre: a 2 m arc takes it to 4.35 m, 1.65 m short of the walker).
     far = _walker(6.0, 0.0, batch=2)
     standing = np.zeros(2)
     assert arc_hazards(far, standing, standing, np.zeros(2, bool)).tolist() == [True, True]
