@@ -30,3 +30,6 @@ for f in sys.argv[1:]:
 PY
 # The lot-only ensemble leaves the street alone: runs whose outcome, final pose or time differ (addendum 56).
 same_runs "smdgohl vs smdgohml street" "$D/table_smdgohl_parallel.json.gz" "$D/table_smdgohml_parallel.json.gz"
+# The ensemble and the look-ahead at seeds ma-a and ma-b (addendum 57), against session 47's lot rows without either.
+pair smagoh_smagohml_perpendicular "$PH/table_smagoh_perpendicular.json.gz" "$D/table_smagohml_perpendicular.json.gz"
+pair smbgoh_smbgohml_perpendicular "$PH/table_smbgoh_perpendicular.json.gz" "$D/table_smbgohml_perpendicular.json.gz"
