@@ -5,7 +5,10 @@ share and mixing draw; nothing is written) and, for every frame, reads why the l
 (``ParkingExpert.last_reason``: tracking, segment start or stop, off the deviation limits, a pedestrian yield, a
 gear change braked on the move, no plan). It prints the share of frames whose label is a full brake while the car
 moves, split by reason, and the same within 1 m of the slot centre, for the labeller as recorded so far and, with
-``--replan-moving``, for the labeller that re-plans on the move (``ExpertConfig.replan_while_moving``).
+``--replan-moving``, for the labeller that re-plans on the move (``ExpertConfig.replan_while_moving``); also the
+full brakes while the car stands, by reason. ``--lane-end-prob``, ``--lane-end-side``, ``--start-distance`` and
+``--start-side`` are the recorder's options, so a round recorded with them can be re-driven (session 49's
+lane-end round: ``--seed 62000 --lane-end-prob 1.0 --lane-end-side ahead --start-distance 2.5,6``).
 
     HF_HUB_OFFLINE=1 OMP_NUM_THREADS=1 python bench/label_reasons.py \
         lerobot_parkformer/pretrained/parkformer_bev_opening_cpu --episodes 20 --seed 40000 --replan-moving
@@ -35,12 +38,17 @@ def label_reasons(
     expert_share: float,
     opening_margin: float | None,
     replan_moving: bool,
+    lane_end_prob: float = 0.0,
+    lane_end_side: str = "any",
+    start_distance: tuple[float, float] | None = None,
+    start_side: str = "any",
 ) -> dict[str, Any]:
     """Drive the episodes and count label reasons (see the module docstring)."""
     from lerobot_parkformer.dagger import DaggerDriver
     from parking_dataset.episode import make_env
     from parking_dataset.settings import RecordSettings
 
+    extra: dict[str, Any] = {} if start_distance is None else {"start_distance": tuple(start_distance)}
     settings = RecordSettings(
         episodes=episodes,
         scenarios=(scenario,),
@@ -52,6 +60,10 @@ def label_reasons(
         dagger_expert_share=expert_share,
         expert_opening_margin=opening_margin,
         dagger_replan_moving=replan_moving,
+        lane_end_prob=lane_end_prob,
+        lane_end_side=lane_end_side,
+        start_side=start_side,
+        **extra,
     )
     env = make_env(scenario, settings)
     driver = DaggerDriver(
@@ -61,6 +73,7 @@ def label_reasons(
     moving_brake: Counter[str] = Counter()
     near_frames = 0
     near_brake: Counter[str] = Counter()
+    standing_brake: Counter[str] = Counter()
     outcomes: Counter[str] = Counter()
     replans = []
     t0 = time.perf_counter()
@@ -80,6 +93,8 @@ def label_reasons(
                 moving_brake[reason] += 1
                 if near:
                     near_brake[reason] += 1
+            elif label[0] <= -1.0:
+                standing_brake[reason] += 1
             obs, _, terminated, truncated, info = env.step(driver.executed_action())
             done = terminated or truncated
         outcomes[str(info.get("termination"))] += 1
@@ -99,6 +114,12 @@ def label_reasons(
         "frames_within_1m": near_frames,
         "moving_full_brake_within_1m": sum(near_brake.values()),
         "moving_full_brake_within_1m_by_reason": dict(near_brake.most_common()),
+        "standing_full_brake": sum(standing_brake.values()),
+        "standing_full_brake_by_reason": dict(standing_brake.most_common()),
+        "lane_end_prob": lane_end_prob,
+        "lane_end_side": lane_end_side,
+        "start_distance": None if start_distance is None else list(start_distance),
+        "start_side": start_side,
         "terminations": dict(outcomes),
         "replans_median": float(np.median(replans)),
         "replans_max": int(max(replans)),
@@ -125,6 +146,15 @@ def main(argv: list[str] | None = None) -> int:
         help="the labeller's street opening margin, m (0.5: the default's street recipe)",
     )
     parser.add_argument("--replan-moving", action="store_true", help="the labeller re-plans on the move")
+    parser.add_argument("--lane-end-prob", type=float, default=0.0, help="as parking-dataset record's option")
+    parser.add_argument("--lane-end-side", default="any", choices=("any", "ahead", "behind"))
+    parser.add_argument(
+        "--start-distance",
+        default=None,
+        type=lambda v: tuple(float(x) for x in v.split(",")),
+        help="LOW,HIGH, as parking-dataset record's option (default: the world's band)",
+    )
+    parser.add_argument("--start-side", default="any", choices=("any", "ahead", "behind"))
     parser.add_argument("--json", default=None, help="also write the counts here")
     args = parser.parse_args(argv)
     out = label_reasons(
@@ -135,6 +165,10 @@ def main(argv: list[str] | None = None) -> int:
         args.expert_share,
         args.expert_opening_margin,
         args.replan_moving,
+        args.lane_end_prob,
+        args.lane_end_side,
+        args.start_distance,
+        args.start_side,
     )
     f, n = out["frames"], out["frames_within_1m"]
     print(
@@ -145,6 +179,10 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"  within 1 m of the slot: {n} frames, moving full brakes {out['moving_full_brake_within_1m']} "
         f"({100 * out['moving_full_brake_within_1m'] / max(n, 1):.1f} %) {out['moving_full_brake_within_1m_by_reason']}"
+    )
+    print(
+        f"  full brake while standing {out['standing_full_brake']} ({100 * out['standing_full_brake'] / f:.1f} %) "
+        f"{out['standing_full_brake_by_reason']}"
     )
     print(
         f"  terminations {out['terminations']}, re-plans median {out['replans_median']:.0f} max "
