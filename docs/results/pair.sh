@@ -26,3 +26,21 @@ keys = ("termination", "final_pose", "elapsed_time")
 print(f"{sys.argv[3]}: runs differing", sum(any(a[s][k] != b[s][k] for k in keys) for s in a), "of", len(a))
 PY
 }
+# failures A [B ...] prints, for each street benchmark table (json or json.gz, one row), where its failed runs are:
+# (slot, termination, what it hit) counts, slot 5's starts 3-5 (the planter's) apart, and how many of slot 5's runs
+# parked (sessions 48-49).
+failures() {
+    python - "$@" <<'PY'
+import collections, gzip, json, sys
+for f in sys.argv[1:]:
+    table = json.load(gzip.open(f) if f.endswith(".gz") else open(f))
+    name, row = next(iter(next(iter(table["scenarios"].values()))["rows"].items()))
+    runs, where = row["runs"], collections.Counter()
+    for r in runs:
+        if not r["success"]:
+            slot = f"slot {r['target_slot']}" + (" starts 3-5" if r["target_slot"] == 5 and r["start_pose_index"] in (3, 4, 5) else "")
+            where[(slot, r["termination"], "+".join(r["collided_with"]))] += 1
+    slot5 = [r["success"] for r in runs if r["target_slot"] == 5]
+    print(f"{name:10s} slot 5 parked {sum(slot5)} of {len(slot5)}", dict(sorted(where.items())))
+PY
+}

@@ -16,18 +16,7 @@ pair smbgoh_smbgohl_parallel "$PH/table_smbgoh_parallel.json.gz" "$D/table_smbgo
 pair smdgohm_smdgohml_perpendicular "$PH/table_smdgohm_perpendicular.json.gz" "$D/table_smdgohml_perpendicular.json.gz"
 pair smcgohm_smcgohml_perpendicular "$PH/table_smcgohm_perpendicular.json.gz" "$D/table_smcgohml_perpendicular.json.gz"
 # What each street row hit and where its failures are (slot 5's starts 3-5 are the planter's).
-python - "$D"/table_*_parallel.json.gz <<'PY'
-import collections, gzip, json, sys
-for f in sys.argv[1:]:
-    row = next(iter(next(iter(json.load(gzip.open(f))["scenarios"].values()))["rows"].items()))
-    name, runs = row[0], row[1]["runs"]
-    where = collections.Counter()
-    for r in runs:
-        if not r["success"]:
-            slot = f"slot {r['target_slot']}" + (" starts 3-5" if r["target_slot"] == 5 and r["start_pose_index"] in (3, 4, 5) else "")
-            where[(slot, r["termination"], "+".join(r["collided_with"]))] += 1
-    print(f"{name:10s}", dict(sorted(where.items())))
-PY
+failures "$D"/table_*_parallel.json.gz
 # The lot-only ensemble leaves the street alone: runs whose outcome, final pose or time differ (addendum 56).
 same_runs "smdgohl vs smdgohml street" "$D/table_smdgohl_parallel.json.gz" "$D/table_smdgohml_parallel.json.gz"
 # The ensemble and the look-ahead at seeds ma-a and ma-b (addendum 57), against session 47's lot rows without either.

@@ -11,17 +11,5 @@ pair smdgohl_mlds_parallel "$GL/table_smdgohl_parallel.json.gz" "$D/table_mlds_p
 pair smcgohl_mlcs_parallel "$GL/table_smcgohl_parallel.json.gz" "$D/table_mlcs_parallel.json.gz"
 pair smdgohml_mlds_perpendicular "$GL/table_smdgohml_perpendicular.json.gz" "$D/table_mlds_perpendicular.json.gz"
 pair smcgohml_mlcs_perpendicular "$GL/table_smcgohml_perpendicular.json.gz" "$D/table_mlcs_perpendicular.json.gz"
-# Where each street row's failures are (slot 5's starts 3-5 are the planter's), and slot 5's parks out of 48.
-python - "$GL/table_smcgohl_parallel.json.gz" "$GL/table_smdgohl_parallel.json.gz" "$D"/table_*_parallel.json.gz <<'PY'
-import collections, gzip, json, sys
-for f in sys.argv[1:]:
-    row = next(iter(next(iter(json.load(gzip.open(f))["scenarios"].values()))["rows"].items()))
-    name, runs = row[0], row[1]["runs"]
-    where = collections.Counter()
-    for r in runs:
-        if not r["success"]:
-            slot = f"slot {r['target_slot']}" + (" starts 3-5" if r["target_slot"] == 5 and r["start_pose_index"] in (3, 4, 5) else "")
-            where[(slot, r["termination"], "+".join(r["collided_with"]))] += 1
-    slot5 = [r["success"] for r in runs if r["target_slot"] == 5]
-    print(f"{name:10s} slot 5 parked {sum(slot5)} of {len(slot5)}", dict(sorted(where.items())))
-PY
+# Where each street row's failures are (slot 5's starts 3-5 are the planter's), and slot 5's parks out of 128.
+failures "$GL/table_smcgohl_parallel.json.gz" "$GL/table_smdgohl_parallel.json.gz" "$D"/table_*_parallel.json.gz
