@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Session 49 (prereg addendum 58): ml-c and ml-d under the stack with the lot-only ensemble (smdgohml's config
 # fields on their weights: mlcs, mlds), both scenarios, full protocol, two at a time. Needs run_round.sh's outputs.
-# With the argument mr: run_round_rm.sh's fine-tunes (mrcs, mrds; addendum 59).
+# With the argument mr: run_round.sh rm's fine-tunes (mrcs, mrds; addendum 59).
 set -euo pipefail
 cd /work/main
 source .venv/bin/activate
