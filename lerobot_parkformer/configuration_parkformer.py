@@ -292,6 +292,15 @@ class ParkformerConfig(PreTrainedConfig):
     """``park_hold``: largest heading error against the slot axis, degrees."""
     park_hold_speed: float = 0.5
     """``park_hold``: largest |speed|, m/s, at which the hold brakes (a full brake stops 0.5 m/s in 0.03 m)."""
+    park_hold_late_steps: int = 0
+    """``park_hold`` (session 50, exploratory): with N > 0, from the N-th control step after ``reset()`` on (0-based;
+    at the env's 10 Hz, N / 10 s into the run) the heading bound is ``park_hold_late_yaw_deg`` instead of
+    ``park_hold_yaw_deg``. Why: late in a run the network can shuttle forward and back through the slot centre at
+    1-2 deg until the run times out; a looser bound from the start parks those runs but also holds every other car
+    sooner, less squarely (on the street at 1.5 deg: 8 more parks and OE 0.42 -> 0.61 deg, ``docs/benchmark.md``,
+    session 50). 0: off."""
+    park_hold_late_yaw_deg: float = 1.5
+    """``park_hold_late_steps`` > 0: the heading bound, degrees, from that step on (at least ``park_hold_yaw_deg``)."""
 
     # --- Losses -------------------------------------------------------------------------------------------
     hold_loss_weight: float = 1.0
@@ -529,6 +538,15 @@ class ParkformerConfig(PreTrainedConfig):
         if not all(math.isfinite(v) and v > 0 for v in hold):
             raise ValueError(
                 f"park_hold_radius_m, park_hold_yaw_deg and park_hold_speed must be finite and > 0, got {hold}"
+            )
+        if self.park_hold_late_steps < 0 or not (
+            math.isfinite(self.park_hold_late_yaw_deg)
+            and self.park_hold_late_yaw_deg >= self.park_hold_yaw_deg
+        ):
+            raise ValueError(
+                "park_hold_late_steps must be >= 0 and park_hold_late_yaw_deg finite and >= park_hold_yaw_deg, got "
+                f"{self.park_hold_late_steps} and {self.park_hold_late_yaw_deg} (park_hold_yaw_deg "
+                f"{self.park_hold_yaw_deg})"
             )
         if self.obstacle_brake and self.perception != "bev_gt":
             raise ValueError(

@@ -802,6 +802,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         self._guard_marked: Tensor | None = None
         # pedestrian_guard_unstall_steps > 0: (B,) long, consecutive steps each row's car has stood.
         self._standing_steps: Tensor | None = None
+        # park_hold_late_steps > 0: select_action calls since this reset (every row steps together, as in
+        # lerobot-eval's rollout and the benchmark's batches).
+        self._step_index = 0
 
     # --- input validation --------------------------------------------------------------------------------
     def _check_batch(self, batch: dict[str, Tensor]) -> None:
@@ -898,17 +901,20 @@ class ParkformerPolicy(PreTrainedPolicy):
             action = self._obstacle_brake(batch, action)
         if self.config.park_hold:
             action = self._park_hold(batch, action)
+        self._step_index += 1
         return action
 
     def _park_hold(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
         """``park_hold``: (B, 3) -> (B, 3), a full brake for the rows whose car is slow and inside the hold's box
-        about the slot centre (read from the goal input: the slot in the ego frame, (B, 3) x, y m and yaw rad)."""
+        about the slot centre (read from the goal input: the slot in the ego frame, (B, 3) x, y m and yaw rad); the
+        box's heading bound is ``park_hold_late_yaw_deg`` from step ``park_hold_late_steps`` on, where that is set."""
         cfg = self.config
         goal = batch[OBS_GOAL].float()
         near = torch.linalg.vector_norm(goal[:, :2], dim=-1) <= cfg.park_hold_radius_m
         yaw = torch.remainder(goal[:, 2] + math.pi, 2.0 * math.pi) - math.pi  # wrapped to [-pi, pi)
         yaw = torch.minimum(yaw.abs(), math.pi - yaw.abs())  # against the slot axis, either way round
-        aligned = yaw <= math.radians(cfg.park_hold_yaw_deg)
+        late = 0 < cfg.park_hold_late_steps <= self._step_index  # this call is step _step_index (0-based)
+        aligned = yaw <= math.radians(cfg.park_hold_late_yaw_deg if late else cfg.park_hold_yaw_deg)
         slow = self._raw_state_entry(batch, 0, "park_hold").abs() <= cfg.park_hold_speed
         hold = near & aligned & slow
         held = action.clone()

@@ -426,6 +426,11 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
     assert guard_rule_of(aware).endswith("brake_extra_m=0.1, brake_pedal_aware=True")
     held = _checkpoint_with(tiny_checkpoint, tmp_path / "held", park_hold=True, park_hold_yaw_deg=1.0)
     assert guard_rule_of(held) == "park_hold=True, hold_radius_m=0.3, hold_yaw_deg=1.0, hold_speed=0.5"
+    late = _checkpoint_with(tiny_checkpoint, tmp_path / "late", park_hold=True, park_hold_late_steps=200)
+    assert guard_rule_of(late) == (
+        "park_hold=True, hold_radius_m=0.3, hold_yaw_deg=0.5, hold_speed=0.5, hold_late_steps=200, "
+        "hold_late_yaw_deg=1.5"
+    )
     meaned = _checkpoint_with(
         tiny_checkpoint, tmp_path / "meaned", decoding="steer_mean", steer_mean_in_forward=False
     )

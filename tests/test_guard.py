@@ -437,6 +437,36 @@ def test_park_hold_brakes_a_slow_car_inside_its_box_about_the_slot_centre():
     assert policy.select_action(obs)[:, 0].tolist() == [full] * 6
 
 
+def test_late_park_hold_loosens_its_heading_bound_from_its_step_on_and_reset_restarts_the_count():
+    import math
+
+    from gym_parking.features import OBS_GOAL
+
+    with pytest.raises(ValueError, match="park_hold_late_steps"):
+        tiny_config(park_hold=True, park_hold_late_steps=-1)
+    with pytest.raises(ValueError, match="park_hold_late_yaw_deg"):
+        tiny_config(park_hold=True, park_hold_late_steps=3, park_hold_late_yaw_deg=0.4)  # below the 0.5 deg
+    cfg = tiny_config(park_hold=True, park_hold_late_steps=3, park_hold_late_yaw_deg=1.5)
+    policy = _full_throttle_forward_policy(cfg)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    full = float(policy.model.tokenizer.axis_values(0)[-1])
+    obs = observation(synthetic_batch(3, seed=8))
+    # Rows: standing 0.1 m from the slot centre at 1 deg (inside the late bound only), at 0.3 deg (inside both), at
+    # 2 deg (inside neither).
+    obs[OBS_GOAL] = torch.tensor(
+        [[0.1, 0.0, math.radians(1.0)], [0.1, 0.0, math.radians(0.3)], [0.1, 0.0, math.radians(2.0)]]
+    )
+    obs[OBS_STATE][:, 0] = 0.0
+    for _ in range(2):  # and again after a reset
+        policy.reset()
+        pedals = [policy.select_action(obs)[:, 0].tolist() for _ in range(5)]
+        assert pedals[:3] == [[full, FULL_BRAKE, full]] * 3  # steps 0-2: the 0.5 deg bound
+        assert pedals[3:] == [[FULL_BRAKE, FULL_BRAKE, full]] * 2  # from step 3 on: 1.5 deg
+    policy.config.park_hold_late_steps = 0  # off: the 0.5 deg bound throughout
+    policy.reset()
+    assert [policy.select_action(obs)[:, 0].tolist() for _ in range(5)] == [[full, FULL_BRAKE, full]] * 5
+
+
 def test_pedal_aware_obstacle_brake_counts_the_speed_a_throttle_along_the_motion_adds():
     from gym_parking.rig import BEV_CLASSES
 

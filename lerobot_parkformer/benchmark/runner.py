@@ -582,6 +582,10 @@ def guard_rule_of(policy_path: str | Path) -> str | None:
             f"hold_{k.removeprefix('park_hold_')}={cfg.get(k, getattr(ParkformerConfig, k))}"
             for k in PARK_HOLD_OPTIONS
         ]
+        if cfg.get("park_hold_late_steps"):
+            parts.append(f"hold_late_steps={cfg['park_hold_late_steps']}")
+            late_yaw = cfg.get("park_hold_late_yaw_deg", ParkformerConfig.park_hold_late_yaw_deg)
+            parts.append(f"hold_late_yaw_deg={late_yaw}")
     return ", ".join(parts) or None
 
 
