@@ -30,6 +30,12 @@ def main() -> None:
     p.add_argument("--speed", type=float, default=0.5, help="the hold's speed bound, m/s (park_hold_speed)")
     p.add_argument("--yaw", default="0.5,1,1.5,2,3", help="heading bounds to test, deg, comma-separated")
     p.add_argument(
+        "--from-step",
+        type=int,
+        default=0,
+        help="only steps from this one on count (park_hold_late_steps: the looser bound from that step)",
+    )
+    p.add_argument(
         "--terminations",
         default="timeout",
         help="which failed runs to re-drive, comma-separated (timeout,collision)",
@@ -57,16 +63,17 @@ def main() -> None:
                 f"run {index} ended {lr.termination} on re-driving, the table says {r['termination']}"
             )
         sx, sy, syaw = r["slot_pose"]
+        # every step inside the radius and the speed bound, whatever the heading: [step, distance m, heading deg]
+        near = []
+        for step, ((x, yy, yaw), v) in enumerate(zip(lr.pose, lr.speed, strict=True)):
+            err = abs((yaw - syaw + math.pi) % (2 * math.pi) - math.pi)
+            err = math.degrees(min(err, math.pi - err))
+            if math.hypot(x - sx, yy - sy) <= args.radius and abs(v) <= args.speed:
+                near.append([step, round(math.hypot(x - sx, yy - sy), 3), round(err, 3)])
         first: dict[str, list[float] | None] = {}
         for y in yaws:
-            first[str(y)] = None
-            for step, ((x, yy, yaw), v) in enumerate(zip(lr.pose, lr.speed, strict=True)):
-                err = abs((yaw - syaw + math.pi) % (2 * math.pi) - math.pi)
-                err = math.degrees(min(err, math.pi - err))
-                if math.hypot(x - sx, yy - sy) <= args.radius and abs(v) <= args.speed and err <= y:
-                    first[str(y)] = [step, round(math.hypot(x - sx, yy - sy), 3), round(err, 3)]
-                    break
-        found[str(index)] = first
+            first[str(y)] = next((n for n in near if n[0] >= args.from_step and n[2] <= y), None)
+        found[str(index)] = {**first, "near_steps": near}
         print(
             f"run {index:3d} slot {r['target_slot']} pose {r['start_pose_index']:2d}: "
             + "  ".join(
