@@ -12,3 +12,12 @@ pair mrds_mrdsh_parallel "$L/table_mrds_parallel.json.gz" "$D/table_mrdsh_parall
 pair mrcs_mrcsh_parallel "$L/table_mrcs_parallel.json.gz" "$D/table_mrcsh_parallel.json.gz"
 pair smdgohl_smdgohlh_parallel "$GL/table_smdgohl_parallel.json.gz" "$D/table_smdgohlh_parallel.json.gz"
 pair smcgohl_smcgohlh_parallel "$GL/table_smcgohl_parallel.json.gz" "$D/table_smcgohlh_parallel.json.gz"
+# Addendum 61: the 1.5 deg bound from step 200 on only (street; the lot row below).
+pair mrds_mrdsl_parallel "$L/table_mrds_parallel.json.gz" "$D/table_mrdsl_parallel.json.gz"
+pair smdgohl_smdgohll_parallel "$GL/table_smdgohl_parallel.json.gz" "$D/table_smdgohll_parallel.json.gz"
+pair smdgohlh_smdgohll_parallel "$D/table_smdgohlh_parallel.json.gz" "$D/table_smdgohll_parallel.json.gz"
+pair smdgohml_smdgohmll_perpendicular "$GL/table_smdgohml_perpendicular.json.gz" "$D/table_smdgohmll_perpendicular.json.gz"
+# Addendum 62: the obstacle brake's 0.2 s reaction on mrdsl (street).
+pair mrdsl_mrdslr_parallel "$D/table_mrdsl_parallel.json.gz" "$D/table_mrdslr_parallel.json.gz"
+# Where the street rows' failures are.
+failures "$L/table_mrds_parallel.json.gz" "$D/table_mrdsl_parallel.json.gz" "$D/table_mrdslr_parallel.json.gz" "$D/table_smdgohlh_parallel.json.gz"
