@@ -749,8 +749,8 @@ class ParkformerPolicy(PreTrainedPolicy):
     @classmethod
     def from_pretrained(cls, pretrained_name_or_path: str | Path, **kwargs: Any) -> ParkformerPolicy:
         """LeRobot's loader, plus the raw state statistics from a local checkpoint's saved preprocessor when the
-        decoding or the guard reads raw speeds (``decoding="sample_standing"``, ``pedestrian_guard``) and no
-        ``dataset_stats`` were passed."""
+        decoding or a rule reads raw speeds (``decoding="sample_standing"``, ``pedestrian_guard``, ``obstacle_brake``,
+        ``park_hold``, ...) and no ``dataset_stats`` were passed."""
         policy = super().from_pretrained(pretrained_name_or_path, **kwargs)
         needs_raw_state = (
             policy.config.decoding == "sample_standing"
@@ -762,6 +762,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             or policy.config.arc_hazard_input
             or policy.config.mirror_ensemble
             or policy.config.obstacle_brake
+            or policy.config.park_hold
         )
         if policy._state_stats is None and needs_raw_state:
             policy._state_stats = saved_state_stats(Path(pretrained_name_or_path))

@@ -504,6 +504,10 @@ def test_sample_standing_reads_the_state_statistics_of_the_saved_preprocessor(
     for split in ("steer_mean_when_standing", "steer_mean_in_forward"):  # each reads a raw state entry
         (ckpt / "config.json").write_text(json.dumps({**steer, split: False}))
         torch.testing.assert_close(ParkformerPolicy.from_pretrained(ckpt)._state_stats[1], torch.ones(4))
+    # The park hold alone reads the raw speed too (until session 50 it was not listed, and lerobot-eval with
+    # --policy.park_hold=true alone stopped on the missing statistics).
+    (ckpt / "config.json").write_text(json.dumps({**cfg, "park_hold": True}))
+    torch.testing.assert_close(ParkformerPolicy.from_pretrained(ckpt)._state_stats[1], torch.ones(4))
     (ckpt / "policy_preprocessor.json").unlink()
     with pytest.raises(ValueError, match="policy_preprocessor.json"):
         ParkformerPolicy.from_pretrained(ckpt)
