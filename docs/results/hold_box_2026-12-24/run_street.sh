@@ -1,25 +1,7 @@
 #!/usr/bin/env bash
 # Session 50 (prereg addendum 60): the street rows with the looser park hold (park_hold_yaw_deg 1.5), two at a
 # time: copies of mrds, mrcs (session 49's addendum 59), smdgohl, smcgohl (session 48) with that one field changed.
-set -euo pipefail
-cd /work/main
-source .venv/bin/activate
-export HF_HUB_OFFLINE=1 HF_LEROBOT_HOME=/tmp/lerobot_home OMP_NUM_THREADS=1
-for base in mrds mrcs smdgohl smcgohl; do
-  rm -rf /tmp/pf_${base}h && cp -r /tmp/pf_$base /tmp/pf_${base}h
-  python - /tmp/pf_${base}h/config.json <<'PY'
-import json, sys
-cfg = json.load(open(sys.argv[1]))
-assert cfg["park_hold"] and cfg.get("park_hold_yaw_deg", 0.5) == 0.5, cfg.get("park_hold_yaw_deg")  # the default
-cfg["park_hold_yaw_deg"] = 1.5
-json.dump(cfg, open(sys.argv[1], "w"), indent=4)
-PY
-done
-bench() {
-  name=$1; scenario=$2; t=$(date +%s)
-  parking-benchmark --policy $name=/tmp/pf_$name --scenarios $scenario --videos 1 --batch-size 16 --workers 1 \
-      --output-dir /tmp/bench_${name}_$scenario --fresh > /tmp/bench_${name}_$scenario.log 2>&1
-  echo "bench $name $scenario rc=$? $(( $(date +%s) - t )) s $(date -u +%T)"
-}
+source docs/results/hold_box_2026-12-24/common.sh
+for base in mrds mrcs smdgohl smcgohl; do copy_with ${base}h $base '{"park_hold_yaw_deg": 1.5}'; done
 bench mrdsh parallel & bench mrcsh parallel & wait
 bench smdgohlh parallel & bench smcgohlh parallel & wait

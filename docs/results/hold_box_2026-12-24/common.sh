@@ -1,0 +1,29 @@
+# Sourced by this folder's run_*.sh (session 50): the environment, copy_with and bench.
+set -euo pipefail
+cd /work/main
+source .venv/bin/activate
+export HF_HUB_OFFLINE=1 HF_LEROBOT_HOME=/tmp/lerobot_home OMP_NUM_THREADS=1
+
+# copy_with NEW BASE JSON: /tmp/pf_NEW = a copy of /tmp/pf_BASE whose config.json has JSON's fields set; each of them
+# must be at ParkformerConfig's default in BASE, and its rule (park_hold, obstacle_brake) on.
+copy_with() {
+  rm -rf /tmp/pf_$1 && cp -r /tmp/pf_$2 /tmp/pf_$1
+  python - /tmp/pf_$1/config.json "$3" <<'PY'
+import json, sys
+from lerobot_parkformer.configuration_parkformer import ParkformerConfig
+cfg, updates = json.load(open(sys.argv[1])), json.loads(sys.argv[2])
+for k in updates:
+    rule = next(r for r in ("park_hold", "obstacle_brake") if k.startswith(r + "_"))
+    assert cfg.get(rule) and cfg.get(k, getattr(ParkformerConfig, k)) == getattr(ParkformerConfig, k), (k, cfg.get(k))
+cfg.update(updates)
+json.dump(cfg, open(sys.argv[1], "w"), indent=4)
+PY
+}
+
+# bench NAME SCENARIO: the full protocol on /tmp/pf_NAME into /tmp/bench_NAME_SCENARIO, one line when done.
+bench() {
+  name=$1; scenario=$2; t=$(date +%s)
+  parking-benchmark --policy $name=/tmp/pf_$name --scenarios $scenario --videos 1 --batch-size 16 --workers 1 \
+      --output-dir /tmp/bench_${name}_$scenario --fresh > /tmp/bench_${name}_$scenario.log 2>&1
+  echo "bench $name $scenario rc=$? $(( $(date +%s) - t )) s $(date -u +%T)"
+}
