@@ -220,6 +220,15 @@ class ParkformerConfig(PreTrainedConfig):
     """The scenarios (``gym_parking.env.TASK_DESCRIPTIONS`` keys, read from each sample's ``task``) whose samples
     ``mirror_ensemble`` mirrors. With both scenarios no ``task`` is needed (session 44's row me, which mirrored the
     street too and broke it there: SR 76.56 -> 17.97 %)."""
+    ensemble_paths: list[str] = field(default_factory=list)
+    """Exploratory, not in the paper (session 51), test time only: local checkpoint folders (written by
+    ``lerobot-train``) of further ParkFormer networks that decode together with this one, a deep ensemble: every
+    control token is chosen from the mean of the member networks' distributions (this network's and each
+    member's, equal weights), and fed back to every member's decoder. The members' inputs are this batch, each
+    with ``observation.state`` re-normalized by the member's own saved statistics; their action bins, perception
+    and BEV grid must be this network's. Every decoding option, the mirror ensemble and the test-time rules are
+    this config's and apply to the mixture; a member's own options are ignored. Costs one encoder and decoder
+    pass per member and step. ``explain``, the probes and training read this network alone."""
     pedestrian_guard: str = "none"
     """A test-time rule on top of the network, not in the paper (session 38; :mod:`lerobot_parkformer.guard`):
     "arc" runs the expert's pedestrian test on the car's own arc (its road-wheel angle, the gear the decoded action
@@ -548,6 +557,8 @@ class ParkformerConfig(PreTrainedConfig):
                 f"{self.park_hold_late_steps} and {self.park_hold_late_yaw_deg} (park_hold_yaw_deg "
                 f"{self.park_hold_yaw_deg})"
             )
+        if any(not isinstance(p, str) or not p for p in self.ensemble_paths):
+            raise ValueError(f"ensemble_paths must be non-empty folder paths, got {self.ensemble_paths}")
         if self.obstacle_brake and self.perception != "bev_gt":
             raise ValueError(
                 "obstacle_brake reads the GT BEV raster ('observation.bev'), the input of perception='bev_gt', got "

@@ -324,8 +324,14 @@ class ControlDecoder(nn.Module):
         steer_offset: int = 0,
         steer_window: float | None = None,
         steer_mean_rows: Tensor | None = None,
+        members: list[tuple[ControlDecoder, Tensor]] | None = None,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
+
+        ``members`` (``ensemble_paths``): further (decoder, memory) pairs, each memory shaped as ``memory``. Each
+        step's distribution is then the mean of this decoder's and every member's (their log-probabilities mixed
+        as log-mean-exp), the chosen token is fed back to all of them, and every option below applies to that
+        mixture. None or empty: this decoder alone, unchanged.
 
         ``steer_values`` (n_steer,) float with ``steer_offset`` (the id of its first bin), greedy only
         (``decoding="steer_mean"``): at every steer position (1, 4, 7, ...) the token is the bin nearest the
@@ -357,15 +363,27 @@ class ControlDecoder(nn.Module):
         if mirror_perm is not None and memory.shape[0] % 2:
             raise ValueError(f"mirror_perm needs a memory of 2B rows, got {memory.shape[0]}")
         b = memory.shape[0] // 2 if mirror_perm is not None else memory.shape[0]
-        mem_kv = [layer.memory_kv(memory) for layer in self.layers]
-        caches: list[tuple[Tensor, Tensor] | None] = [None] * len(self.layers)
+        nets = [(self, memory), *(members or [])]
+        for _, mem in nets[1:]:
+            if mem.shape[0] != memory.shape[0]:
+                raise ValueError(f"members: every memory needs {memory.shape[0]} rows, got {mem.shape[0]}")
+        mem_kvs = [[layer.memory_kv(mem) for layer in net.layers] for net, mem in nets]
+        caches: list[list[tuple[Tensor, Tensor] | None]] = [[None] * len(net.layers) for net, _ in nets]
         tok_in = torch.full((memory.shape[0],), bos_id, dtype=torch.long, device=memory.device)
         out = []
         for s in range(n_tokens):
-            x = (self.tok_emb(tok_in) + self.pos[s])[:, None]
-            for i, layer in enumerate(self.layers):
-                x, caches[i] = layer(x, mem_kv[i], caches[i])
-            logits = self.head(self.norm(x[:, 0])).masked_fill(~allowed[s], float("-inf"))
+            net_logits = []
+            for j, (net, _) in enumerate(nets):
+                x = (net.tok_emb(tok_in) + net.pos[s])[:, None]
+                for i, layer in enumerate(net.layers):
+                    x, caches[j][i] = layer(x, mem_kvs[j][i], caches[j][i])
+                net_logits.append(net.head(net.norm(x[:, 0])).masked_fill(~allowed[s], float("-inf")))
+            if len(nets) == 1:
+                logits = net_logits[0]
+            else:
+                # log of the mean of the networks' distributions (rows, vocab)
+                logp = torch.stack([torch.log_softmax(lg, dim=-1) for lg in net_logits])
+                logits = torch.logsumexp(logp, dim=0) - math.log(len(nets))
             if mirror_perm is not None:
                 # log of the mean of the two distributions, in the observation's frame (B, vocab)
                 logp = torch.log_softmax(logits, dim=-1)
@@ -600,6 +618,7 @@ class ParkformerModel(nn.Module):
         go_first: Tensor | None = None,
         mirror_rows: Tensor | None = None,
         steer_mean_rows: Tensor | None = None,
+        members: list[tuple[ParkformerModel, Tensor]] | None = None,
     ) -> Tensor:
         """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed.
 
@@ -609,6 +628,8 @@ class ParkformerModel(nn.Module):
         image of these rows and by the other rows themselves; each token comes from the mixture of the two
         (:meth:`ControlDecoder.generate`).
         ``steer_mean_rows`` (B,) bool (``decoding="steer_mean"``): the rows whose steer is the mean; None: all.
+        ``members`` (``ensemble_paths``): further (network, memory) pairs decoded with this one, each token from the
+        mean of their distributions (:meth:`ControlDecoder.generate`); their vocabulary must be this one's.
         """
         tok = self.tokenizer
         ids = self.decoder.generate(
@@ -630,6 +651,7 @@ class ParkformerModel(nn.Module):
             steer_offset=tok.id_range(1)[0],
             steer_window=self.config.steer_mean_window,
             steer_mean_rows=steer_mean_rows,
+            members=[(net.decoder, mem) for net, mem in members or []],
         )
         return tok.decode(ids)
 
@@ -744,6 +766,9 @@ class ParkformerPolicy(PreTrainedPolicy):
             mirror_token_permutation(
                 self.model.tokenizer
             )  # raises here, not mid-run, on asymmetric steer bins
+        # ensemble_paths: the member policies (only their networks decode) and their saved state statistics. A
+        # plain list, not registered submodules: the members are not this checkpoint's weights.
+        self._members: list[tuple[ParkformerPolicy, tuple[Tensor, Tensor]]] = self._load_members()
         self.reset()
 
     @classmethod
@@ -763,10 +788,46 @@ class ParkformerPolicy(PreTrainedPolicy):
             or policy.config.mirror_ensemble
             or policy.config.obstacle_brake
             or policy.config.park_hold
+            or bool(policy.config.ensemble_paths)
         )
         if policy._state_stats is None and needs_raw_state:
             policy._state_stats = saved_state_stats(Path(pretrained_name_or_path))
         return policy
+
+    def _load_members(self) -> list[tuple[ParkformerPolicy, tuple[Tensor, Tensor]]]:
+        """``ensemble_paths``: each member checkpoint loaded as a policy (its own ``ensemble_paths`` emptied; only
+        its network is used) with its saved ``observation.state`` (mean, std). Raises ValueError naming a folder
+        that is no ParkFormer checkpoint or whose vocabulary, perception or input shapes differ from this one's."""
+        from lerobot.configs.policies import PreTrainedConfig
+
+        members = []
+        for path in self.config.ensemble_paths:
+            folder = Path(path)
+            if not (folder / "config.json").is_file() or not (folder / "model.safetensors").is_file():
+                raise ValueError(
+                    f"ensemble_paths: {folder} is not a checkpoint folder (needs config.json and model.safetensors)"
+                )
+            cfg = PreTrainedConfig.from_pretrained(str(folder))
+            if not isinstance(cfg, ParkformerConfig):
+                raise ValueError(f"ensemble_paths: {folder} holds a {cfg.type!r} policy, not parkformer")
+            cfg.ensemble_paths = []
+            cfg.device = self.config.device
+            cfg.pretrained_path = folder
+            mine = {k: tuple(v.shape) for k, v in self.config.input_features.items()}
+            theirs = {k: tuple(v.shape) for k, v in cfg.input_features.items()}
+            for what, a, b in (
+                ("action bins", self.config.action_bins, cfg.action_bins),
+                ("perception", self.config.perception, cfg.perception),
+                ("input features", mine, theirs),
+            ):
+                if a != b:
+                    raise ValueError(
+                        f"ensemble_paths: {folder} has other {what} than this policy: {b} vs {a}"
+                    )
+            member = ParkformerPolicy.from_pretrained(folder, config=cfg)
+            member.eval()
+            members.append((member, saved_state_stats(folder)))
+        return members
 
     def _read_dataset_bins(self, dataset_meta: Any) -> None:
         root = getattr(dataset_meta, "root", None)
@@ -864,7 +925,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         """All predicted steps: (B, n_future_steps, 3) in env units."""
         self.eval()
         self._check_batch(batch)
-        memory, mirror_rows = self._action_memory(batch)
+        memory, mirror_rows, members = self._action_memory(batch)
         return self.model.generate(
             memory,
             self.config.n_future_steps,
@@ -872,16 +933,17 @@ class ParkformerPolicy(PreTrainedPolicy):
             self._sample_first(batch),
             mirror_rows=mirror_rows,
             steer_mean_rows=self._steer_mean_rows(batch),
+            members=members,
         )
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
         """The next control (B, 3). Predicts every ``n_action_steps`` calls; only the needed steps are decoded."""
         self.eval()
-        memory, mirror_rows = None, None
+        memory, mirror_rows, members = None, None, None
         if not self._action_queue:
             self._check_batch(batch)
-            memory, mirror_rows = self._action_memory(batch)
+            memory, mirror_rows, members = self._action_memory(batch)
             actions = self.model.generate(
                 memory,
                 self.config.n_action_steps,
@@ -889,6 +951,7 @@ class ParkformerPolicy(PreTrainedPolicy):
                 self._sample_first(batch),
                 mirror_rows=mirror_rows,
                 steer_mean_rows=self._steer_mean_rows(batch),
+                members=members,
             )
             self._action_queue.extend(actions.transpose(0, 1))
         action = self._action_queue.popleft()
@@ -897,7 +960,9 @@ class ParkformerPolicy(PreTrainedPolicy):
             action, held = self.guard(batch, action)
             if self.config.pedestrian_guard == "arc_resume":
                 # n_action_steps is 1 here (the config checks it), so memory is this step's.
-                action = self._guard_resume(batch, memory, action, held, kwargs.get("generator"), mirror_rows)
+                action = self._guard_resume(
+                    batch, memory, action, held, kwargs.get("generator"), mirror_rows, members
+                )
         if self.config.obstacle_brake:
             action = self._obstacle_brake(batch, action)
         if self.config.park_hold:
@@ -960,6 +1025,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         held: Tensor,
         generator: Any,
         mirror_rows: Tensor | None = None,
+        members: list[tuple[ParkformerModel, Tensor]] | None = None,
     ) -> Tensor:
         """``pedestrian_guard="arc_resume"``: pull a car the guard has stopped away again (B, 3) -> (B, 3).
 
@@ -994,6 +1060,7 @@ class ParkformerPolicy(PreTrainedPolicy):
                 go_first=resume,
                 mirror_rows=mirror_rows,
                 steer_mean_rows=self._steer_mean_rows(batch),
+                members=members,
             )[:, 0]
             forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
             if cfg.pedestrian_guard_pullaway_check_m > 0:
@@ -1112,14 +1179,45 @@ class ParkformerPolicy(PreTrainedPolicy):
         hazard = self.arc_hazard(batch) if self.config.arc_hazard_input else None
         return self.model.encode(batch, with_future=with_future, arc_hazard=hazard)
 
-    def _action_memory(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor | None]:
-        """The memory the actions are decoded from, and the rows the mirror ensemble mirrors: (B, N, D) and None,
-        or with ``mirror_ensemble`` (2B, N, D), the batch followed by the mirror image of its samples of
-        ``mirror_ensemble_scenarios`` and by its other samples themselves (:mod:`lerobot_parkformer.mirror`), and
-        those rows (B,) bool."""
+    def _action_memory(
+        self, batch: dict[str, Tensor]
+    ) -> tuple[Tensor, Tensor | None, list[tuple[ParkformerModel, Tensor]]]:
+        """The memory the actions are decoded from, the rows the mirror ensemble mirrors, and the ensemble's
+        members with their memories: (B, N, D), None and [] alone; with ``mirror_ensemble`` (2B, N, D), the batch
+        followed by the mirror image of its samples of ``mirror_ensemble_scenarios`` and by its other samples
+        themselves (:mod:`lerobot_parkformer.mirror`), and those rows (B,) bool; with ``ensemble_paths`` one
+        (network, memory) pair per member, each memory encoded by that member from the same rows."""
+        inputs, rows = self._decoding_inputs(batch)
+        members = [
+            (member.model, member.encode(self._member_batch(inputs, stats))[0])
+            for member, stats in self._members
+        ]
+        return self.encode(inputs)[0], rows, members
+
+    def _member_batch(self, batch: dict[str, Tensor], stats: tuple[Tensor, Tensor]) -> dict[str, Tensor]:
+        """The batch as an ensemble member with saved state statistics ``stats`` (mean, std) reads it: its
+        ``observation.state`` re-normalized from this policy's statistics to the member's (the same batch where
+        they are equal)."""
+        if self._state_stats is None:
+            raise ValueError(
+                "ensemble_paths needs this checkpoint's observation.state statistics to re-normalize the state "
+                "for its members; load the policy from a local checkpoint folder or build it with dataset_stats"
+            )
+        state = batch[OBS_STATE]
+        mean, std = (t.to(state.device) for t in self._state_stats)
+        m_mean, m_std = (t.to(state.device) for t in stats)
+        if torch.equal(mean, m_mean) and torch.equal(std, m_std):
+            return batch
+        out = dict(batch)
+        out[OBS_STATE] = ((state.float() * std + mean) - m_mean) / m_std
+        return out
+
+    def _decoding_inputs(self, batch: dict[str, Tensor]) -> tuple[dict[str, Tensor], Tensor | None]:
+        """The rows every network encodes for decoding, and the rows the mirror ensemble mirrors: the batch and
+        None, or with ``mirror_ensemble`` the paired batch (2B rows) and those rows (B,) bool."""
         cfg = self.config
         if not cfg.mirror_ensemble:
-            return self.encode(batch)[0], None
+            return batch, None
         if self._state_stats is None:
             raise ValueError(
                 "mirror_ensemble needs the dataset's observation.state statistics to mirror the normalized "
@@ -1131,9 +1229,9 @@ class ParkformerPolicy(PreTrainedPolicy):
         else:
             rows = scenario_rows(batch, cfg.mirror_ensemble_scenarios, "mirror_ensemble")
             if not rows.any():  # nothing to mirror (a street batch): the network alone, at its own cost
-                return self.encode(batch)[0], None
+                return batch, None
             mirrored = where_rows(rows, mirror_batch(batch, *self._state_stats), batch)
-        return self.encode(paired_batch(batch, mirrored))[0], rows
+        return paired_batch(batch, mirrored), rows
 
     def _mirror_augment(self, batch: dict[str, Tensor]) -> tuple[dict[str, Tensor], Tensor]:
         """``mirror_augment_prob``: the batch with each sample of ``mirror_augment_scenarios`` replaced, with that

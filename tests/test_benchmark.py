@@ -436,6 +436,9 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
     )
     assert decoding_of(meaned) == "decoding='steer_mean', steer_mean_in_forward=False"
     assert guard_rule_of(meaned) is None
+    # A deep ensemble names its members (the label only reads config.json: no member is loaded here).
+    ens = _checkpoint_with(tiny_checkpoint, tmp_path / "ens", ensemble_paths=["/ckpt/b", "/ckpt/c"])
+    assert decoding_of(ens) == "ensemble_paths=['/ckpt/b', '/ckpt/c']"
     table = _table({name: M.summarize(episodes) for name in ("pf", "pf_guard", "pf_hz", "pf_me")})
     rows = table["scenarios"]["perpendicular"]["rows"]
     rows["pf_guard"]["test_time_rule"] = rule

@@ -605,8 +605,8 @@ def hand_made_inputs_of(policy_path: str | Path) -> str | None:
 
 def decoding_of(policy_path: str | Path) -> str | None:
     """How a checkpoint's ``config.json`` decodes its tokens where that is not the paper's greedy arg-max of the
-    network alone, as text (e.g. ``"mirror_ensemble=True on perpendicular"`` or ``"decoding='pedal_mass'"``);
-    None otherwise.
+    network alone, as text (e.g. ``"mirror_ensemble=True on perpendicular"``, ``"decoding='pedal_mass'"`` or the
+    members of a deep ensemble, ``"ensemble_paths=[...]"``); None otherwise.
 
     A table marks such a row: the network is ParkFormer's, the decoding is not the paper's."""
     cfg = json.loads((Path(policy_path) / "config.json").read_text())
@@ -620,6 +620,8 @@ def decoding_of(policy_path: str | Path) -> str | None:
     if cfg.get("mirror_ensemble"):
         scenarios = cfg.get("mirror_ensemble_scenarios") or ["perpendicular"]  # the option's default
         parts.append(f"mirror_ensemble=True on {'+'.join(scenarios)}")
+    if cfg.get("ensemble_paths"):
+        parts.append(f"ensemble_paths={cfg['ensemble_paths']}")
     return ", ".join(parts) or None
 
 
