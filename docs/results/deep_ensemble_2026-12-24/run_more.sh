@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Session 51 (prereg addendum 64): rows e4 and edr, edc's config with more members, street only. Run as
+#   bash docs/results/deep_ensemble_2026-12-24/run_more.sh e4    # or edr
+source docs/results/hold_box_2026-12-24/common.sh
+case $1 in
+  e4) members='["/tmp/pf_smagohl", "/tmp/pf_smbgohl", "/tmp/pf_smcgohl"]' ;;
+  edr) members='["/tmp/pf_smcgohl", "/tmp/pf_mrds", "/tmp/pf_mrcs"]' ;;
+  *) echo "usage: $0 e4|edr" >&2; exit 2 ;;
+esac
+rm -rf /tmp/pf_$1 && cp -r /tmp/pf_smdgohml /tmp/pf_$1
+python - /tmp/pf_$1/config.json "$members" <<'PY'
+import json, sys
+cfg = json.load(open(sys.argv[1]))
+assert cfg["mirror_ensemble"] and not cfg.get("ensemble_paths")
+cfg["ensemble_paths"] = json.loads(sys.argv[2])
+json.dump(cfg, open(sys.argv[1], "w"), indent=4)
+PY
+bench $1 parallel
