@@ -29,7 +29,10 @@ def main() -> None:
     for name, seeds in rows.items():
         print(f"{name:10s} {len(seeds):3d} failed runs")
     hist = collections.Counter(count.values())
-    print(f"{len(count)} runs fail in at least one of {len(rows)} rows; in exactly k rows:", dict(sorted(hist.items())))
+    print(
+        f"{len(count)} runs fail in at least one of {len(rows)} rows; in exactly k rows:",
+        dict(sorted(hist.items())),
+    )
     half = sorted(s for s, k in count.items() if k >= len(rows) / 2)
     print(f"{len(half)} fail in at least half of them: {half}")
 

@@ -1,13 +1,39 @@
-"""Re-drive chosen protocol runs (by seed) of a scenario with a checkpoint, batched; print each outcome."""
-import json, sys
+"""Re-drive the failed runs of a benchmark table with another checkpoint and print what each ends in.
+
+The runs are batched by themselves (up to 16 at a time), so a run need not be bit for bit the one a full-protocol
+table would hold; it is a probe, not a table. Session 51 (addendum 65 of
+``docs/results/pedestrian_round_2026-12-20/prereg.md``):
+
+    OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1 python docs/results/deep_ensemble_2026-12-24/probe_runs.py \\
+        /tmp/pf_edcr /tmp/bench_edc_parallel/table.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import json
+
 from lerobot_parkformer.benchmark.protocol import make_runs
 from lerobot_parkformer.benchmark.runner import load_policy, run_policy
-ckpt, table = sys.argv[1], sys.argv[2]
-t = json.load(open(table))
-sc = next(iter(t["scenarios"]))
-failed = {r["seed"] for r in next(iter(t["scenarios"][sc]["rows"].values()))["runs"] if not r["success"]}
-runs = [r for r in make_runs(sc) if r.seed in failed]
-lp = load_policy(ckpt, sc)
-recs = run_policy(lp, runs, batch_size=16)
-out = {r.seed: rec.termination for r, rec in zip(runs, recs)}
-print(ckpt, sum(v == "success" for v in out.values()), "of", len(out), "parked:", out)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("checkpoint")
+    ap.add_argument("table", help="a benchmark table (json or json.gz, one scenario, one row)")
+    args = ap.parse_args()
+    path = args.table
+    table = json.load(gzip.open(path) if path.endswith(".gz") else open(path))
+    scenario = next(iter(table["scenarios"]))
+    row = next(iter(table["scenarios"][scenario]["rows"].values()))
+    failed = {r["seed"] for r in row["runs"] if not r["success"]}
+    runs = [r for r in make_runs(scenario) if r.seed in failed]
+    records = run_policy(load_policy(args.checkpoint, scenario), runs, batch_size=16)
+    ends = {run.seed: rec.termination for run, rec in zip(runs, records, strict=True)}
+    parked = sum(end == "success" for end in ends.values())
+    print(f"{args.checkpoint}: parks {parked} of the {len(ends)} failed runs; {ends}")
+
+
+if __name__ == "__main__":
+    main()
