@@ -3,6 +3,7 @@
     OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1 python bench/bench_mirror.py \\
         lerobot_parkformer/pretrained/parkformer_bev_opening_cpu --batch-sizes 1 16 --iters 40
     ... --set decoding='"steer_mean"'                          # any config fields (JSON values)
+    ... --set ensemble_paths='["/tmp/pf_smcgohl"]'            # a deep ensemble's members (session 51)
 
 Both policies are the same checkpoint loaded twice (the fields, by default ``mirror_ensemble=true``, set on the
 second), fed the same batch of real lot observations (the protocol's first runs, reset), with the calls interleaved
@@ -56,6 +57,8 @@ def main() -> None:
         if not hasattr(other.policy.config, key):
             p.error(f"ParkformerConfig has no field {key!r}")
         setattr(other.policy.config, key, value)
+    if "ensemble_paths" in fields:  # members are loaded when a policy is built: load them for the new list
+        other.policy._members = other.policy._load_members()
     other.policy._state_stats = saved_state_stats(args.checkpoint)  # for the options that read raw speeds
     label = ", ".join(args.set)
     env = gym.make(plain.env_cfg.gym_id, disable_env_checker=True, **plain.env_cfg.gym_kwargs)
