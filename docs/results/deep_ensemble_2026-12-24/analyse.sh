@@ -18,5 +18,8 @@ pair smcgohml_edc_perpendicular "$GL/table_smcgohml_perpendicular.json.gz" "$D/t
 for row in e4 edr edcr; do
   [ -f "$D/table_${row}_parallel.json.gz" ] && pair "edc_${row}_parallel" "$D/table_edc_parallel.json.gz" "$D/table_${row}_parallel.json.gz"
 done
+# Addendum 66 (confirmatory): eab (ma-a + ma-b) against its better member (smbgohl) and against smagohl.
+pair smbgohl_eab_parallel "$GL/table_smbgohl_parallel.json.gz" "$D/table_eab_parallel.json.gz"
+pair smagohl_eab_parallel "$GL/table_smagohl_parallel.json.gz" "$D/table_eab_parallel.json.gz"
 # Where each street row's failures are.
 failures "$GL/table_smdgohl_parallel.json.gz" "$D"/table_e*_parallel.json.gz
