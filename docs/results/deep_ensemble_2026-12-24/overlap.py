@@ -13,10 +13,17 @@ import gzip
 import json
 
 
+def one_row(path: str) -> tuple[str, str, dict]:
+    """(scenario, row name, row) of a benchmark table with one scenario and one row (json or json.gz)."""
+    table = json.load(gzip.open(path) if path.endswith(".gz") else open(path))
+    scenario, block = next(iter(table["scenarios"].items()))
+    name, row = next(iter(block["rows"].items()))
+    return scenario, name, row
+
+
 def failed_seeds(path: str) -> tuple[str, set[int]]:
     """(row name, seeds of its failed runs) of a one-row benchmark table."""
-    table = json.load(gzip.open(path) if path.endswith(".gz") else open(path))
-    name, row = next(iter(next(iter(table["scenarios"].values()))["rows"].items()))
+    _, name, row = one_row(path)
     return name, {r["seed"] for r in row["runs"] if not r["success"]}
 
 

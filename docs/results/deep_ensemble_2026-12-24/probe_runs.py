@@ -11,8 +11,8 @@ table would hold; it is a probe, not a table. Session 51 (addendum 65 of
 from __future__ import annotations
 
 import argparse
-import gzip
-import json
+
+from overlap import failed_seeds, one_row  # this folder's table reader (the script's folder is on sys.path)
 
 from lerobot_parkformer.benchmark.protocol import make_runs
 from lerobot_parkformer.benchmark.runner import load_policy, run_policy
@@ -23,11 +23,8 @@ def main() -> None:
     ap.add_argument("checkpoint")
     ap.add_argument("table", help="a benchmark table (json or json.gz, one scenario, one row)")
     args = ap.parse_args()
-    path = args.table
-    table = json.load(gzip.open(path) if path.endswith(".gz") else open(path))
-    scenario = next(iter(table["scenarios"]))
-    row = next(iter(table["scenarios"][scenario]["rows"].values()))
-    failed = {r["seed"] for r in row["runs"] if not r["success"]}
+    scenario, _, _ = one_row(args.table)
+    _, failed = failed_seeds(args.table)
     runs = [r for r in make_runs(scenario) if r.seed in failed]
     records = run_policy(load_policy(args.checkpoint, scenario), runs, batch_size=16)
     ends = {run.seed: rec.termination for run, rec in zip(runs, records, strict=True)}

@@ -11,12 +11,5 @@ case $1 in
 esac
 base=smdgohml
 [ "$1" = eab ] && base=smagohml
-rm -rf /tmp/pf_$1 && cp -r /tmp/pf_$base /tmp/pf_$1
-python - /tmp/pf_$1/config.json "$members" <<'PY'
-import json, sys
-cfg = json.load(open(sys.argv[1]))
-assert cfg["mirror_ensemble"] and not cfg.get("ensemble_paths")
-cfg["ensemble_paths"] = json.loads(sys.argv[2])
-json.dump(cfg, open(sys.argv[1], "w"), indent=4)
-PY
+copy_with $1 $base "{\"ensemble_paths\": $members}"
 bench $1 parallel
