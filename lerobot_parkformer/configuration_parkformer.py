@@ -286,6 +286,21 @@ class ParkformerConfig(PreTrainedConfig):
     over ``obstacle_brake_reaction_s`` where it pushes along the car's motion (the brake can act one step later
     only: :func:`~lerobot_parkformer.guard.stopping_lengths` with ``throttle``); never shorter than without it.
     False (the default): the current speed alone, as in session 46."""
+    obstacle_slow_speed: float = 0.0
+    """A test-time rule on top of the network, not in the paper (session 52, exploratory): with v > 0, a speed
+    limit of v m/s near obstacles. A car whose outline, inflated by ``obstacle_slow_margin_m`` and swept
+    ``obstacle_slow_lookahead_m`` along its arc (the current road-wheel angle; in the direction it moves, or in the
+    decoded gear when it stands), covers a vehicle or obstacle cell of ``observation.bev`` gets at most the pedal of
+    the expert tracker's speed law towards v (``TrackerConfig.speed_gain`` x (v - |speed|), as a throttle of
+    ``max_accel`` or a brake of ``max_brake``); a lower decoded pedal is kept. Why: on the street the network pulls
+    towards slot 5's planter at 2-2.5 m/s while its wheel still turns, where the expert, whose speed profile slows
+    down at the plan's curvature jumps, passes it at 0.7-0.9 m/s (``docs/benchmark.md``, session 48). Applied
+    after the pedestrian guard and before the obstacle brake. Stateless. Needs ``perception="bev_gt"`` and the
+    dataset's ``observation.state`` statistics. 0 (the default): off."""
+    obstacle_slow_lookahead_m: float = 2.0
+    """``obstacle_slow_speed``: metres of arc checked past where the car stands."""
+    obstacle_slow_margin_m: float = 0.3
+    """``obstacle_slow_speed``: how far, m, the swept outline is inflated."""
     park_hold: bool = False
     """A test-time rule on top of the network, not in the paper (session 47, exploratory): a car whose centre is
     within ``park_hold_radius_m`` of the slot centre (the ``observation.goal`` input), whose heading is within
@@ -542,6 +557,19 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 "obstacle_brake_margin_m, obstacle_brake_reaction_s and obstacle_brake_extra_m must be finite and "
                 f">= 0, got {brake}"
+            )
+        slow = (self.obstacle_slow_speed, self.obstacle_slow_margin_m)
+        if not all(math.isfinite(v) and v >= 0 for v in slow) or not (
+            math.isfinite(self.obstacle_slow_lookahead_m) and self.obstacle_slow_lookahead_m > 0
+        ):
+            raise ValueError(
+                "obstacle_slow_speed and obstacle_slow_margin_m must be finite and >= 0 and obstacle_slow_lookahead_m "
+                f"finite and > 0, got {slow} and {self.obstacle_slow_lookahead_m}"
+            )
+        if self.obstacle_slow_speed > 0 and self.perception != "bev_gt":
+            raise ValueError(
+                "obstacle_slow_speed > 0 reads the GT BEV raster ('observation.bev'), the input of "
+                f"perception='bev_gt', got perception={self.perception!r}"
             )
         hold = (self.park_hold_radius_m, self.park_hold_yaw_deg, self.park_hold_speed)
         if not all(math.isfinite(v) and v > 0 for v in hold):

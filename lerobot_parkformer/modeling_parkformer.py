@@ -32,7 +32,7 @@ from torch import Tensor, nn
 
 from gym_parking.action_bins import ActionBins
 from gym_parking.env import TASK_DESCRIPTIONS
-from gym_parking.expert.controller import YieldConfig
+from gym_parking.expert.controller import TrackerConfig, YieldConfig
 from gym_parking.features import (
     ACTION,
     GOAL_DIM,
@@ -787,6 +787,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             or policy.config.arc_hazard_input
             or policy.config.mirror_ensemble
             or policy.config.obstacle_brake
+            or policy.config.obstacle_slow_speed > 0
             or policy.config.park_hold
             or bool(policy.config.ensemble_paths)
         )
@@ -963,6 +964,8 @@ class ParkformerPolicy(PreTrainedPolicy):
                 action = self._guard_resume(
                     batch, memory, action, held, kwargs.get("generator"), mirror_rows, members
                 )
+        if self.config.obstacle_slow_speed > 0:
+            action = self._obstacle_slow(batch, action)
         if self.config.obstacle_brake:
             action = self._obstacle_brake(batch, action)
         if self.config.park_hold:
@@ -986,6 +989,34 @@ class ParkformerPolicy(PreTrainedPolicy):
         held = action.clone()
         held[hold, 0] = FULL_BRAKE
         return held
+
+    def _obstacle_slow(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
+        """``obstacle_slow_speed``: (B, 3) -> (B, 3), the pedal capped by the expert tracker's speed law towards the
+        limit for the rows whose outline swept ``obstacle_slow_lookahead_m`` along their arc meets a parked car or an
+        obstacle of the batch's GT BEV raster."""
+        cfg = self.config
+        speed = self._raw_state_entry(batch, 0, "obstacle_slow_speed")
+        moving = speed.abs() >= cfg.standstill_speed
+        # A throttle pushes along the engaged gear, which is the motion's while the car moves (a gear engages at a
+        # standstill only), so every row whose throttle could exceed the law is tested: moving, or pulling away.
+        rows = moving | (action[:, 0] > 0.0)
+        if not rows.any():
+            return action
+        reverse = torch.where(moving, speed < 0.0, action[:, 2] > 0.5)
+        near = self._arc_blocked(
+            batch,
+            rows,
+            reverse,
+            cfg.obstacle_slow_lookahead_m,
+            cfg.obstacle_slow_margin_m,
+            "obstacle_slow_speed",
+        )
+        params = VehicleParams()
+        accel = TrackerConfig().speed_gain * (cfg.obstacle_slow_speed - speed.abs())
+        law = torch.where(accel >= 0, accel / params.max_accel, accel / params.max_brake).clamp(-1.0, 1.0)
+        slowed = action.clone()
+        slowed[:, 0] = torch.where(near, torch.minimum(action[:, 0], law.to(action.dtype)), action[:, 0])
+        return slowed
 
     def _obstacle_brake(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
         """``obstacle_brake``: (B, 3) -> (B, 3), a full brake for the rows whose stopping arc meets a parked car or

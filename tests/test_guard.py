@@ -396,6 +396,55 @@ def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
     assert policy.select_action(obs)[:, 0].tolist() == [full] * 4
 
 
+def test_obstacle_slow_speed_caps_the_pedal_by_the_trackers_law_near_an_obstacle():
+    from gym_parking.expert.controller import TrackerConfig
+    from gym_parking.rig import BEV_CLASSES
+
+    with pytest.raises(ValueError, match="bev_gt"):
+        tiny_config(obstacle_slow_speed=1.0)
+    with pytest.raises(ValueError, match="obstacle_slow_lookahead_m"):
+        tiny_config(perception="bev_gt", obstacle_slow_speed=1.0, obstacle_slow_lookahead_m=0.0)
+    with pytest.raises(ValueError, match="obstacle_slow_speed"):
+        tiny_config(perception="bev_gt", obstacle_slow_speed=float("nan"))
+    cfg = tiny_config(perception="bev_gt", obstacle_slow_speed=1.0)
+    policy = _full_throttle_forward_policy(cfg)
+    full = float(policy.model.tokenizer.axis_values(0)[-1])
+    obs = observation(synthetic_batch(5, seed=5))
+    # Rows: 2 m/s forward towards a car 1.0 m past the bumper (inside the 2 m look-ahead); 0.6 m/s towards it;
+    # 2 m/s with it 4 m past the bumper (outside); reversing at 2 m/s away from it; standing 1.0 m behind it
+    # (pulling away in the decoded forward gear).
+    obs[OBS_STATE][:, 0] = torch.tensor([2.0, 0.6, 2.0, -2.0, 0.0])
+    obs[OBS_STATE][:, 2] = 0.0  # wheels straight
+    spec, front = cfg.bev_spec, VehicleParams().length / 2.0
+    bev = torch.zeros(5, len(BEV_CLASSES), *spec.shape)
+    for row, gap in enumerate([1.0, 1.0, 4.0, 1.0, 1.0]):
+        box = _boxes_raster(spec, [(front + gap, 9.0, -1, 1)])[0]
+        bev[row, BEV_CLASSES.index("vehicle")] = torch.from_numpy(box)
+    obs["observation.bev"] = bev
+    policy.reset()
+    with pytest.raises(ValueError, match="obstacle_slow_speed"):  # the speed needs the state statistics
+        policy.select_action(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    policy.reset()
+    action = policy.select_action(obs)
+    car, gain = VehicleParams(), TrackerConfig().speed_gain
+    # 2 m/s over the limit: a brake of gain x 1 m/s; 0.6 m/s under it: a throttle of gain x 0.4 m/s; standing:
+    # the law's throttle from 0 (gain x 1 m/s = 2.5 m/s^2, a full throttle: the full decoded pedal is kept).
+    expected = [
+        -gain * 1.0 / car.max_brake,
+        gain * 0.4 / car.max_accel,
+        full,
+        full,
+        min(full, gain / car.max_accel),
+    ]
+    np.testing.assert_allclose(action[:, 0].numpy(), expected, rtol=1e-6)
+    policy.config.obstacle_slow_speed = 0.0
+    policy.reset()
+    unslowed = policy.select_action(obs)
+    assert unslowed[:, 0].tolist() == [full] * 5
+    torch.testing.assert_close(unslowed[:, 1:], action[:, 1:])  # the steer and gear are the network's
+
+
 def test_park_hold_brakes_a_slow_car_inside_its_box_about_the_slot_centre():
     import math
 
