@@ -8,6 +8,11 @@ policy that drives like it short of its slot.
 
     OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1 python bench/obstacle_brake_probe.py \\
         lerobot_parkformer/pretrained/parkformer_bev_opening_cpu --scenario parallel --every 8 --margin 0.1
+
+With ``--slow V`` (session 52) the rule probed is the speed limit near obstacles instead (``obstacle_slow_speed``
+V, ``--slow-lookahead`` and ``--slow-margin``): a step counts where it lowers the expert's pedal. With ``--apply``
+the env is driven by the ruled control rather than the expert's own, so the terminations and steps say whether
+the expert still parks, and how much slower, under the rule.
 """
 
 from __future__ import annotations
@@ -21,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 
-def probe(checkpoint: Path, scenario: str, every: int, overrides: dict) -> dict:
+def probe(checkpoint: Path, scenario: str, every: int, overrides: dict, apply: bool = False) -> dict:
     """Counts of the steps where the rule brakes the expert (see the module docstring)."""
     import gymnasium as gym
     import torch
@@ -34,7 +39,9 @@ def probe(checkpoint: Path, scenario: str, every: int, overrides: dict) -> dict:
 
     driver = DaggerDriver(checkpoint, expert_share=1.0)
     policy = driver.loaded.policy
-    policy.config = replace(policy.config, obstacle_brake=True, **overrides)
+    slow = overrides.get("obstacle_slow_speed", 0.0) > 0
+    policy.config = replace(policy.config, obstacle_brake=not slow, **overrides)
+    rule = policy._obstacle_slow if slow else policy._obstacle_brake
     if policy._state_stats is None:
         policy._state_stats = saved_state_stats(checkpoint)
     cfg = env_config_for(checkpoint, scenario)
@@ -50,11 +57,12 @@ def probe(checkpoint: Path, scenario: str, every: int, overrides: dict) -> dict:
             label = driver.expert.act(obs)
             batch = driver._policy_batch(obs)
             with torch.inference_mode():
-                braked = policy._obstacle_brake(batch, torch.as_tensor(label, dtype=torch.float32)[None])[0]
+                braked = rule(batch, torch.as_tensor(label, dtype=torch.float32)[None])[0]
             if braked[0] < label[0] - 1e-6:
                 fired += 1
                 speeds.append(float(obs["agent_pos"][0]))
-            obs, _, terminated, truncated, info = env.step(label)
+            control = braked.numpy().astype(label.dtype) if apply else label
+            obs, _, terminated, truncated, info = env.step(control)
             n += 1
             done = terminated or truncated or n >= int(cfg.episode_length)
         steps += n
@@ -70,8 +78,12 @@ def probe(checkpoint: Path, scenario: str, every: int, overrides: dict) -> dict:
                 "obstacle_brake_reaction_s",
                 "obstacle_brake_extra_m",
                 "obstacle_brake_pedal_aware",
+                "obstacle_slow_speed",
+                "obstacle_slow_lookahead_m",
+                "obstacle_slow_margin_m",
             )
         },  # fmt: skip
+        "applied": apply,
         "runs": len(per_run),
         "steps": steps,
         "steps_braked": int(sum(r["fired"] for r in per_run)),
@@ -90,6 +102,16 @@ def main() -> None:
     p.add_argument("--reaction", type=float, help="obstacle_brake_reaction_s")
     p.add_argument("--extra", type=float, help="obstacle_brake_extra_m")
     p.add_argument("--pedal-aware", action="store_true", help="obstacle_brake_pedal_aware=True")
+    p.add_argument(
+        "--slow", type=float, help="probe obstacle_slow_speed at this limit, m/s, instead of the brake"
+    )
+    p.add_argument(
+        "--slow-lookahead", type=float, default=2.0, help="obstacle_slow_lookahead_m (with --slow)"
+    )
+    p.add_argument("--slow-margin", type=float, default=0.3, help="obstacle_slow_margin_m (with --slow)")
+    p.add_argument(
+        "--apply", action="store_true", help="drive the env with the ruled control, not the expert's"
+    )
     p.add_argument("--output", type=Path)
     args = p.parse_args()
     names = {
@@ -100,7 +122,15 @@ def main() -> None:
     overrides = {names[k]: getattr(args, k) for k in names if getattr(args, k) is not None}
     if args.pedal_aware:
         overrides["obstacle_brake_pedal_aware"] = True
-    out = probe(args.checkpoint, args.scenario, args.every, overrides)
+    if args.slow is not None:
+        if overrides or args.pedal_aware:
+            p.error("--slow probes the speed limit; the brake's options do not apply")
+        overrides = {
+            "obstacle_slow_speed": args.slow,
+            "obstacle_slow_lookahead_m": args.slow_lookahead,
+            "obstacle_slow_margin_m": args.slow_margin,
+        }
+    out = probe(args.checkpoint, args.scenario, args.every, overrides, args.apply)
     summary = {k: v for k, v in out.items() if k != "per_run"}
     print(json.dumps(summary, indent=2))
     print("expert terminations:", dict(Counter(r["termination"] for r in out["per_run"])))

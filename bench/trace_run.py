@@ -20,6 +20,7 @@ import numpy as np
 RULE_METHODS = {
     "guard": ("guard", 0),
     "_guard_resume": ("resume", 1),
+    "_obstacle_slow": ("slow", 0),
     "_obstacle_brake": ("brake", 0),
     "_park_hold": ("hold", 0),
 }

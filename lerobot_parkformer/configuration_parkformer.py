@@ -301,6 +301,11 @@ class ParkformerConfig(PreTrainedConfig):
     """``obstacle_slow_speed``: metres of arc checked past where the car stands."""
     obstacle_slow_margin_m: float = 0.3
     """``obstacle_slow_speed``: how far, m, the swept outline is inflated."""
+    obstacle_slow_goal_radius_m: float = 0.0
+    """``obstacle_slow_speed`` (session 52, exploratory): no limit for a car whose centre is within this distance, m,
+    of the slot centre (the ``observation.goal`` input). Why: with the limit everywhere the street's final
+    alignments near the kerb and the parked cars end less square (OE 0.32 -> 0.57 deg on smdgohl,
+    ``docs/benchmark.md``, session 52). 0 (the default): the limit applies everywhere."""
     park_hold: bool = False
     """A test-time rule on top of the network, not in the paper (session 47, exploratory): a car whose centre is
     within ``park_hold_radius_m`` of the slot centre (the ``observation.goal`` input), whose heading is within
@@ -558,12 +563,13 @@ class ParkformerConfig(PreTrainedConfig):
                 "obstacle_brake_margin_m, obstacle_brake_reaction_s and obstacle_brake_extra_m must be finite and "
                 f">= 0, got {brake}"
             )
-        slow = (self.obstacle_slow_speed, self.obstacle_slow_margin_m)
+        slow = (self.obstacle_slow_speed, self.obstacle_slow_margin_m, self.obstacle_slow_goal_radius_m)
         if not all(math.isfinite(v) and v >= 0 for v in slow) or not (
             math.isfinite(self.obstacle_slow_lookahead_m) and self.obstacle_slow_lookahead_m > 0
         ):
             raise ValueError(
-                "obstacle_slow_speed and obstacle_slow_margin_m must be finite and >= 0 and obstacle_slow_lookahead_m "
+                "obstacle_slow_speed, obstacle_slow_margin_m and obstacle_slow_goal_radius_m must be finite and >= 0 "
+                "and obstacle_slow_lookahead_m "
                 f"finite and > 0, got {slow} and {self.obstacle_slow_lookahead_m}"
             )
         if self.obstacle_slow_speed > 0 and self.perception != "bev_gt":

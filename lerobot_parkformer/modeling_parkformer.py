@@ -993,13 +993,20 @@ class ParkformerPolicy(PreTrainedPolicy):
     def _obstacle_slow(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
         """``obstacle_slow_speed``: (B, 3) -> (B, 3), the pedal capped by the expert tracker's speed law towards the
         limit for the rows whose outline swept ``obstacle_slow_lookahead_m`` along their arc meets a parked car or an
-        obstacle of the batch's GT BEV raster."""
+        obstacle of the batch's GT BEV raster (and, with ``obstacle_slow_goal_radius_m``, whose centre is farther
+        than that from the slot centre)."""
         cfg = self.config
         speed = self._raw_state_entry(batch, 0, "obstacle_slow_speed")
         moving = speed.abs() >= cfg.standstill_speed
         # A throttle pushes along the engaged gear, which is the motion's while the car moves (a gear engages at a
         # standstill only), so every row whose throttle could exceed the law is tested: moving, or pulling away.
         rows = moving | (action[:, 0] > 0.0)
+        if cfg.obstacle_slow_goal_radius_m > 0:
+            goal_far = (
+                torch.linalg.vector_norm(batch[OBS_GOAL][:, :2].float(), dim=-1)
+                > cfg.obstacle_slow_goal_radius_m
+            )
+            rows = rows & goal_far
         if not rows.any():
             return action
         reverse = torch.where(moving, speed < 0.0, action[:, 2] > 0.5)

@@ -398,6 +398,7 @@ def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
 
 def test_obstacle_slow_speed_caps_the_pedal_by_the_trackers_law_near_an_obstacle():
     from gym_parking.expert.controller import TrackerConfig
+    from gym_parking.features import OBS_GOAL
     from gym_parking.rig import BEV_CLASSES
 
     with pytest.raises(ValueError, match="bev_gt"):
@@ -438,7 +439,19 @@ def test_obstacle_slow_speed_caps_the_pedal_by_the_trackers_law_near_an_obstacle
         min(full, gain / car.max_accel),
     ]
     np.testing.assert_allclose(action[:, 0].numpy(), expected, rtol=1e-6)
+    # Within obstacle_slow_goal_radius_m of the slot centre the limit is off: row 0 has the slot (the goal input,
+    # in the ego frame) 1.1 m away and drives on at full throttle; row 1, 2.1 m away, is still limited.
+    policy.config.obstacle_slow_goal_radius_m = 1.5
+    obs[OBS_GOAL] = torch.tensor(
+        [[1.0, 0.5, 0.0], [-2.0, 0.5, 0.0], [1.0, 0.0, 0.0], [0.5, 0.5, 0.0], [1.0, 1.0, 0.0]]
+    )
+    policy.reset()
+    near_slot = policy.select_action(obs)
+    np.testing.assert_allclose(near_slot[:, 0].numpy(), [full, expected[1]] + [full] * 3, rtol=1e-6)
+    with pytest.raises(ValueError, match="obstacle_slow_goal_radius_m"):
+        tiny_config(perception="bev_gt", obstacle_slow_speed=1.0, obstacle_slow_goal_radius_m=-1.0)
     policy.config.obstacle_slow_speed = 0.0
+    policy.config.obstacle_slow_goal_radius_m = 0.0
     policy.reset()
     unslowed = policy.select_action(obs)
     assert unslowed[:, 0].tolist() == [full] * 5
