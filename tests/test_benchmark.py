@@ -424,6 +424,16 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
         obstacle_brake_pedal_aware=True,
     )
     assert guard_rule_of(aware).endswith("brake_extra_m=0.1, brake_pedal_aware=True")
+    slowed = _checkpoint_with(
+        tiny_checkpoint,
+        tmp_path / "slowed",
+        perception="bev_gt",
+        obstacle_slow_speed=1.0,
+        obstacle_slow_goal_radius_m=1.5,
+    )
+    assert guard_rule_of(slowed) == (
+        "obstacle_slow_speed=1.0, slow_lookahead_m=2.0, slow_margin_m=0.3, slow_goal_radius_m=1.5"
+    )
     held = _checkpoint_with(tiny_checkpoint, tmp_path / "held", park_hold=True, park_hold_yaw_deg=1.0)
     assert guard_rule_of(held) == "park_hold=True, hold_radius_m=0.3, hold_yaw_deg=1.0, hold_speed=0.5"
     late = _checkpoint_with(tiny_checkpoint, tmp_path / "late", park_hold=True, park_hold_late_steps=200)

@@ -544,6 +544,7 @@ TEST_TIME_RULE_OPTIONS = (
 OBSTACLE_BRAKE_OPTIONS = ("obstacle_brake_margin_m", "obstacle_brake_reaction_s", "obstacle_brake_extra_m")
 """Settings of ``obstacle_brake`` a row's label names (the config's defaults where its ``config.json`` has none)."""
 PARK_HOLD_OPTIONS = ("park_hold_radius_m", "park_hold_yaw_deg", "park_hold_speed")
+OBSTACLE_SLOW_OPTIONS = ("obstacle_slow_lookahead_m", "obstacle_slow_margin_m", "obstacle_slow_goal_radius_m")
 """Settings of ``park_hold`` a row's label names (the config's defaults where its ``config.json`` has none)."""
 STEER_MEAN_OPTIONS = {
     "steer_mean_window": None,
@@ -576,6 +577,12 @@ def guard_rule_of(policy_path: str | Path) -> str | None:
         ]
         if cfg.get("obstacle_brake_pedal_aware"):
             parts.append("brake_pedal_aware=True")
+    if cfg.get("obstacle_slow_speed"):
+        parts.append(f"obstacle_slow_speed={cfg['obstacle_slow_speed']}")
+        parts += [
+            f"slow_{k.removeprefix('obstacle_slow_')}={cfg.get(k, getattr(ParkformerConfig, k))}"
+            for k in OBSTACLE_SLOW_OPTIONS
+        ]
     if cfg.get("park_hold"):
         parts.append("park_hold=True")
         parts += [
