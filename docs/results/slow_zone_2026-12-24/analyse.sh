@@ -18,5 +18,15 @@ for s in d c; do
     pair "sm${s}gohls_sm${s}gohlsg_parallel" "$D/table_sm${s}gohls_parallel.json.gz" "$D/table_sm${s}gohlsg_parallel.json.gz"
   fi
 done
+# Addendum 69: edcsg against edc and edcs (street); smcgohmlsg against smcgohml (lot).
+pair edc_edcsg_parallel "$E/table_edc_parallel.json.gz" "$D/table_edcsg_parallel.json.gz"
+pair edcs_edcsg_parallel "$D/table_edcs_parallel.json.gz" "$D/table_edcsg_parallel.json.gz"
+[ -f "$D/table_smcgohmlsg_perpendicular.json.gz" ] && pair smcgohml_smcgohmlsg_perpendicular \
+  "$GL/table_smcgohml_perpendicular.json.gz" "$D/table_smcgohmlsg_perpendicular.json.gz"
+# Addendum 70: the other two seeds with the limit and the radius, against their rows without it.
+for s in a b; do
+  [ -f "$D/table_sm${s}gohlsg_parallel.json.gz" ] && pair "sm${s}gohl_sm${s}gohlsg_parallel" \
+    "$GL/table_sm${s}gohl_parallel.json.gz" "$D/table_sm${s}gohlsg_parallel.json.gz"
+done
 # Where each street row's failures are.
-failures "$GL/table_smdgohl_parallel.json.gz" "$GL/table_smcgohl_parallel.json.gz" "$D"/table_*_parallel.json.gz
+failures "$GL"/table_sm?gohl_parallel.json.gz "$E/table_edc_parallel.json.gz" "$D"/table_*_parallel.json.gz
