@@ -5,6 +5,7 @@ import pytest
 import torch
 
 from gym_parking.features import MAX_PEDESTRIANS, OBS_PEDESTRIANS, OBS_STATE, PED_FEATURES, PED_HISTORY
+from gym_parking.rig import BevSpec
 from gym_parking.vehicle import VehicleParams
 from lerobot_parkformer import ParkformerConfig, ParkformerPolicy
 from lerobot_parkformer.guard import (
@@ -358,9 +359,20 @@ def _full_throttle_forward_policy(cfg: ParkformerConfig) -> ParkformerPolicy:
     return policy
 
 
-def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
+def _cars_ahead_bev(spec: BevSpec, gaps: list[float]) -> torch.Tensor:
+    """(B, classes, rows, cols) GT BEV masks with, in row b, a parked car (a 2 m wide box to 9 m) ``gaps[b]`` m past
+    the ego's front bumper; every other channel empty."""
     from gym_parking.rig import BEV_CLASSES
 
+    front = VehicleParams().length / 2.0
+    bev = torch.zeros(len(gaps), len(BEV_CLASSES), *spec.shape)
+    for row, gap in enumerate(gaps):
+        box = _boxes_raster(spec, [(front + gap, 9.0, -1, 1)])[0]
+        bev[row, BEV_CLASSES.index("vehicle")] = torch.from_numpy(box)
+    return bev
+
+
+def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
     with pytest.raises(ValueError, match="bev_gt"):
         tiny_config(obstacle_brake=True)
     with pytest.raises(ValueError, match="finite and >= 0"):
@@ -374,12 +386,7 @@ def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
     # 0.3 m behind one.
     obs[OBS_STATE][:, 0] = torch.tensor([2.0, 2.0, -1.0, 0.0])
     obs[OBS_STATE][:, 2] = 0.0  # wheels straight
-    spec, front = cfg.bev_spec, VehicleParams().length / 2.0
-    bev = torch.zeros(4, len(BEV_CLASSES), *spec.shape)
-    for row, gap in enumerate([0.3, 3.0, 0.3, 0.3]):
-        box = _boxes_raster(spec, [(front + gap, 9.0, -1, 1)])[0]
-        bev[row, BEV_CLASSES.index("vehicle")] = torch.from_numpy(box)
-    obs["observation.bev"] = bev
+    obs["observation.bev"] = _cars_ahead_bev(cfg.bev_spec, [0.3, 3.0, 0.3, 0.3])
     policy.reset()
     with pytest.raises(ValueError, match="obstacle_brake"):  # the speed needs the state statistics
         policy.select_action(obs)
@@ -399,7 +406,6 @@ def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
 def test_obstacle_slow_speed_caps_the_pedal_by_the_trackers_law_near_an_obstacle():
     from gym_parking.expert.controller import TrackerConfig
     from gym_parking.features import OBS_GOAL
-    from gym_parking.rig import BEV_CLASSES
 
     with pytest.raises(ValueError, match="bev_gt"):
         tiny_config(obstacle_slow_speed=1.0)
@@ -416,12 +422,7 @@ def test_obstacle_slow_speed_caps_the_pedal_by_the_trackers_law_near_an_obstacle
     # (pulling away in the decoded forward gear).
     obs[OBS_STATE][:, 0] = torch.tensor([2.0, 0.6, 2.0, -2.0, 0.0])
     obs[OBS_STATE][:, 2] = 0.0  # wheels straight
-    spec, front = cfg.bev_spec, VehicleParams().length / 2.0
-    bev = torch.zeros(5, len(BEV_CLASSES), *spec.shape)
-    for row, gap in enumerate([1.0, 1.0, 4.0, 1.0, 1.0]):
-        box = _boxes_raster(spec, [(front + gap, 9.0, -1, 1)])[0]
-        bev[row, BEV_CLASSES.index("vehicle")] = torch.from_numpy(box)
-    obs["observation.bev"] = bev
+    obs["observation.bev"] = _cars_ahead_bev(cfg.bev_spec, [1.0, 1.0, 4.0, 1.0, 1.0])
     policy.reset()
     with pytest.raises(ValueError, match="obstacle_slow_speed"):  # the speed needs the state statistics
         policy.select_action(obs)
