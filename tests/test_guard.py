@@ -372,6 +372,17 @@ def _cars_ahead_bev(spec: BevSpec, gaps: list[float]) -> torch.Tensor:
     return bev
 
 
+def _first_action_with_raw_state(policy: ParkformerPolicy, obs: dict, rule: str) -> torch.Tensor:
+    """The first selected control (B, 3) of ``policy`` on ``obs``, after checking that ``rule`` refuses to act
+    without the state statistics (it reads raw speeds); the statistics are then set so that normalized = raw."""
+    policy.reset()
+    with pytest.raises(ValueError, match=rule):
+        policy.select_action(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))
+    policy.reset()
+    return policy.select_action(obs)
+
+
 def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
     with pytest.raises(ValueError, match="bev_gt"):
         tiny_config(obstacle_brake=True)
@@ -387,12 +398,7 @@ def test_obstacle_brake_stops_a_car_whose_stopping_arc_meets_a_parked_car():
     obs[OBS_STATE][:, 0] = torch.tensor([2.0, 2.0, -1.0, 0.0])
     obs[OBS_STATE][:, 2] = 0.0  # wheels straight
     obs["observation.bev"] = _cars_ahead_bev(cfg.bev_spec, [0.3, 3.0, 0.3, 0.3])
-    policy.reset()
-    with pytest.raises(ValueError, match="obstacle_brake"):  # the speed needs the state statistics
-        policy.select_action(obs)
-    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
-    policy.reset()
-    pedals = policy.select_action(obs)[:, 0]
+    pedals = _first_action_with_raw_state(policy, obs, "obstacle_brake")[:, 0]
     full = float(tok.axis_values(0)[-1])
     # The moving car's 0.7 m stopping arc (0.2 + 0.4 + 0.1, its outline inflated by 0.1 m) meets the near car; the
     # others drive on (the standing car's look-ahead is obstacle_brake_extra_m, 0.1 m).
@@ -423,12 +429,7 @@ def test_obstacle_slow_speed_caps_the_pedal_by_the_trackers_law_near_an_obstacle
     obs[OBS_STATE][:, 0] = torch.tensor([2.0, 0.6, 2.0, -2.0, 0.0])
     obs[OBS_STATE][:, 2] = 0.0  # wheels straight
     obs["observation.bev"] = _cars_ahead_bev(cfg.bev_spec, [1.0, 1.0, 4.0, 1.0, 1.0])
-    policy.reset()
-    with pytest.raises(ValueError, match="obstacle_slow_speed"):  # the speed needs the state statistics
-        policy.select_action(obs)
-    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
-    policy.reset()
-    action = policy.select_action(obs)
+    action = _first_action_with_raw_state(policy, obs, "obstacle_slow_speed")
     car, gain = VehicleParams(), TrackerConfig().speed_gain
     # 2 m/s over the limit: a brake of gain x 1 m/s; 0.6 m/s under it: a throttle of gain x 0.4 m/s; standing:
     # the law's throttle from 0 (gain x 1 m/s = 2.5 m/s^2, a full throttle: the full decoded pedal is kept).
@@ -486,12 +487,7 @@ def test_park_hold_brakes_a_slow_car_inside_its_box_about_the_slot_centre():
     )
     obs[OBS_GOAL] = goal
     obs[OBS_STATE][:, 0] = torch.tensor([0.0, 0.4, 1.0, 0.0, 0.0, -0.2])
-    policy.reset()
-    with pytest.raises(ValueError, match="park_hold"):  # the speed needs the state statistics
-        policy.select_action(obs)
-    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
-    policy.reset()
-    action = policy.select_action(obs)
+    action = _first_action_with_raw_state(policy, obs, "park_hold")
     full = float(tok.axis_values(0)[-1])
     assert action[:, 0].tolist() == [FULL_BRAKE, FULL_BRAKE, full, full, full, FULL_BRAKE]
     policy.config.park_hold = False
