@@ -23,6 +23,9 @@ pair edc_edcsg_parallel "$E/table_edc_parallel.json.gz" "$D/table_edcsg_parallel
 pair edcs_edcsg_parallel "$D/table_edcs_parallel.json.gz" "$D/table_edcsg_parallel.json.gz"
 [ -f "$D/table_smcgohmlsg_perpendicular.json.gz" ] && pair smcgohml_smcgohmlsg_perpendicular \
   "$GL/table_smcgohml_perpendicular.json.gz" "$D/table_smcgohmlsg_perpendicular.json.gz"
+# Addendum 71: smdgohmlsg against smdgohml (lot).
+[ -f "$D/table_smdgohmlsg_perpendicular.json.gz" ] && pair smdgohml_smdgohmlsg_perpendicular \
+  "$GL/table_smdgohml_perpendicular.json.gz" "$D/table_smdgohmlsg_perpendicular.json.gz"
 # Addendum 70: the other two seeds with the limit and the radius, against their rows without it.
 for s in a b; do
   [ -f "$D/table_sm${s}gohlsg_parallel.json.gz" ] && pair "sm${s}gohl_sm${s}gohlsg_parallel" \
