@@ -544,8 +544,10 @@ TEST_TIME_RULE_OPTIONS = (
 OBSTACLE_BRAKE_OPTIONS = ("obstacle_brake_margin_m", "obstacle_brake_reaction_s", "obstacle_brake_extra_m")
 """Settings of ``obstacle_brake`` a row's label names (the config's defaults where its ``config.json`` has none)."""
 PARK_HOLD_OPTIONS = ("park_hold_radius_m", "park_hold_yaw_deg", "park_hold_speed")
-OBSTACLE_SLOW_OPTIONS = ("obstacle_slow_lookahead_m", "obstacle_slow_margin_m", "obstacle_slow_goal_radius_m")
 """Settings of ``park_hold`` a row's label names (the config's defaults where its ``config.json`` has none)."""
+OBSTACLE_SLOW_OPTIONS = ("obstacle_slow_lookahead_m", "obstacle_slow_margin_m", "obstacle_slow_goal_radius_m")
+"""Settings of ``obstacle_slow_speed`` a row's label names (the config's defaults where its ``config.json`` has
+none)."""
 STEER_MEAN_OPTIONS = {
     "steer_mean_window": None,
     "steer_mean_when_standing": True,
