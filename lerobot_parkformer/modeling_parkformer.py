@@ -80,6 +80,10 @@ GEAR_STATE_INDEX = STATE_NAMES.index("gear")
 ``steer_mean_in_forward=False``."""
 MAX_STEER_RAD = VehicleParams().max_steer
 """Full lock (rad): a steer command of 1 turns the wheel to this angle (``gym_parking.vehicle``)."""
+_CAR = VehicleParams()
+"""The env's default car: its pedal limits scale ``obstacle_slow_speed``'s speed law."""
+_SPEED_GAIN = TrackerConfig().speed_gain
+"""The expert tracker's accelerator/brake gain, 1/s, which ``obstacle_slow_speed``'s law uses."""
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -732,6 +736,12 @@ def saved_state_stats(checkpoint: Path) -> tuple[Tensor, Tensor]:
     return tuple(stats[k].flatten().float() for k in keys)  # type: ignore[return-value]
 
 
+def _goal_distance(batch: dict[str, Tensor]) -> Tensor:
+    """(B,) metres from the ego centre to the slot centre (the ``observation.goal`` input, the slot in the ego
+    frame): what the guard's resume, the speed limit and the park hold bound by a radius."""
+    return torch.linalg.vector_norm(batch[OBS_GOAL][:, :2].float(), dim=-1)
+
+
 class ParkformerPolicy(PreTrainedPolicy):
     """ParkFormer as a LeRobot policy.
 
@@ -979,7 +989,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         box's heading bound is ``park_hold_late_yaw_deg`` from step ``park_hold_late_steps`` on, where that is set."""
         cfg = self.config
         goal = batch[OBS_GOAL].float()
-        near = torch.linalg.vector_norm(goal[:, :2], dim=-1) <= cfg.park_hold_radius_m
+        near = _goal_distance(batch) <= cfg.park_hold_radius_m
         yaw = torch.remainder(goal[:, 2] + math.pi, 2.0 * math.pi) - math.pi  # wrapped to [-pi, pi)
         yaw = torch.minimum(yaw.abs(), math.pi - yaw.abs())  # against the slot axis, either way round
         late = 0 < cfg.park_hold_late_steps <= self._step_index  # this call is step _step_index (0-based)
@@ -990,26 +1000,30 @@ class ParkformerPolicy(PreTrainedPolicy):
         held[hold, 0] = FULL_BRAKE
         return held
 
+    def _sweep_rows(
+        self, batch: dict[str, Tensor], action: Tensor, needed_by: str
+    ) -> tuple[Tensor, Tensor, Tensor]:
+        """The rows the obstacle rules sweep, for controls ``action`` (B, 3): (raw speed (B,), rows (B,) bool: moving,
+        or standing and about to pull away, reverse (B,) bool: the gear swept in, the motion's while the car moves and
+        the decoded one at a standstill). A throttle pushes along the engaged gear, which is the motion's while the
+        car moves (a gear engages at a standstill only)."""
+        speed = self._raw_state_entry(batch, 0, needed_by)
+        moving = speed.abs() >= self.config.standstill_speed
+        rows = moving | (action[:, 0] > 0.0)
+        reverse = torch.where(moving, speed < 0.0, action[:, 2] > 0.5)
+        return speed, rows, reverse
+
     def _obstacle_slow(self, batch: dict[str, Tensor], action: Tensor) -> Tensor:
         """``obstacle_slow_speed``: (B, 3) -> (B, 3), the pedal capped by the expert tracker's speed law towards the
         limit for the rows whose outline swept ``obstacle_slow_lookahead_m`` along their arc meets a parked car or an
         obstacle of the batch's GT BEV raster (and, with ``obstacle_slow_goal_radius_m``, whose centre is farther
         than that from the slot centre)."""
         cfg = self.config
-        speed = self._raw_state_entry(batch, 0, "obstacle_slow_speed")
-        moving = speed.abs() >= cfg.standstill_speed
-        # A throttle pushes along the engaged gear, which is the motion's while the car moves (a gear engages at a
-        # standstill only), so every row whose throttle could exceed the law is tested: moving, or pulling away.
-        rows = moving | (action[:, 0] > 0.0)
+        speed, rows, reverse = self._sweep_rows(batch, action, "obstacle_slow_speed")
         if cfg.obstacle_slow_goal_radius_m > 0:
-            goal_far = (
-                torch.linalg.vector_norm(batch[OBS_GOAL][:, :2].float(), dim=-1)
-                > cfg.obstacle_slow_goal_radius_m
-            )
-            rows = rows & goal_far
+            rows = rows & (_goal_distance(batch) > cfg.obstacle_slow_goal_radius_m)
         if not rows.any():
             return action
-        reverse = torch.where(moving, speed < 0.0, action[:, 2] > 0.5)
         near = self._arc_blocked(
             batch,
             rows,
@@ -1018,9 +1032,8 @@ class ParkformerPolicy(PreTrainedPolicy):
             cfg.obstacle_slow_margin_m,
             "obstacle_slow_speed",
         )
-        params = VehicleParams()
-        accel = TrackerConfig().speed_gain * (cfg.obstacle_slow_speed - speed.abs())
-        law = torch.where(accel >= 0, accel / params.max_accel, accel / params.max_brake).clamp(-1.0, 1.0)
+        accel = _SPEED_GAIN * (cfg.obstacle_slow_speed - speed.abs())
+        law = torch.where(accel >= 0, accel / _CAR.max_accel, accel / _CAR.max_brake).clamp(-1.0, 1.0)
         slowed = action.clone()
         slowed[:, 0] = torch.where(near, torch.minimum(action[:, 0], law.to(action.dtype)), action[:, 0])
         return slowed
@@ -1029,12 +1042,10 @@ class ParkformerPolicy(PreTrainedPolicy):
         """``obstacle_brake``: (B, 3) -> (B, 3), a full brake for the rows whose stopping arc meets a parked car or
         an obstacle of the batch's GT BEV raster."""
         cfg = self.config
-        speed = self._raw_state_entry(batch, 0, "obstacle_brake")
-        moving = speed.abs() >= cfg.standstill_speed
-        rows = moving | (action[:, 0] > 0.0)  # moving, or standing and about to pull away
+        speed, rows, reverse = self._sweep_rows(batch, action, "obstacle_brake")
         if not rows.any():
             return action
-        reverse = torch.where(moving, speed < 0.0, action[:, 2] > 0.5)
+        moving = speed.abs() >= cfg.standstill_speed
         throttle = None
         if cfg.obstacle_brake_pedal_aware:
             # The pedal pushes in the engaged gear (which changes only at a standstill, to the decoded one).
@@ -1073,10 +1084,7 @@ class ParkformerPolicy(PreTrainedPolicy):
         marked = self._guard_marked
         if marked is None or marked.shape != held.shape:
             marked = torch.zeros_like(held)
-        goal_far = (
-            torch.linalg.vector_norm(batch[OBS_GOAL][:, :2].float(), dim=-1)
-            >= cfg.pedestrian_guard_goal_radius_m
-        )
+        goal_far = _goal_distance(batch) >= cfg.pedestrian_guard_goal_radius_m
         standing = speed < cfg.standstill_speed
         candidates = marked
         if cfg.pedestrian_guard_unstall_steps > 0:
