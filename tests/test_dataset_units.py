@@ -207,6 +207,22 @@ def test_driver_for_carries_every_driver_setting() -> None:
         RecordSettings(expert_yield_path="corridor")
     with pytest.raises(ValueError, match="yield_path"):
         make_driver("tests.some_module:factory", yield_path="arc")
+    # The speed limit near obstacles (expert driver only); off, it stays out of the settings.
+    assert driver_for(RecordSettings(expert_obstacle_slow=1.0)).config.obstacle_slow_speed == 1.0
+    assert driver_for(RecordSettings()).config.obstacle_slow_speed == 0.0
+    assert "expert_obstacle_slow" not in RecordSettings().to_dict()
+    slow = RecordSettings(expert_obstacle_slow=1.0)
+    assert (
+        RecordSettings.from_dict(slow.to_dict()) == slow
+        and slow.fingerprint() != RecordSettings().fingerprint()
+    )
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="expert_obstacle_slow"):
+            RecordSettings(expert_obstacle_slow=bad)
+    with pytest.raises(ValueError, match="expert_obstacle_slow"):
+        RecordSettings(expert_obstacle_slow=1.0, driver="dagger", dagger_policy="/some/checkpoint")
+    with pytest.raises(ValueError, match="obstacle_slow"):
+        make_driver("tests.some_module:factory", obstacle_slow=1.0)
 
 
 def test_manifest_refuses_other_settings(tmp_path) -> None:
@@ -297,4 +313,8 @@ def test_card_names_the_start_options() -> None:
     assert "pedestrian guard" not in text(RecordSettings(episodes=2))
     assert "pedestrian guard checks the `arc` path" in text(
         RecordSettings(episodes=2, expert_yield_path="arc")
+    )
+    assert "near an obstacle" not in text(RecordSettings(episodes=2))
+    assert "the expert keeps to 1 m/s where its arc comes near an obstacle" in text(
+        RecordSettings(episodes=2, expert_obstacle_slow=1.0)
     )

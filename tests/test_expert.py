@@ -26,6 +26,7 @@ from gym_parking.expert.controller import (
     arc_poses,
     creep_times,
     gear_segments,
+    speed_limit_pedal,
     speed_profile,
 )
 from gym_parking.expert.expert import (
@@ -784,3 +785,63 @@ def test_arc_guard_checks_the_cars_own_arc_not_the_plan() -> None:
     poses, times = both._yield_path(rear, 0.0, 0.0, reverse=False)
     plan_poses, _ = both._swept(rear, 0.0)
     assert len(poses) == len(plan_poses) + len(fwd) == len(times)
+
+
+def test_speed_limit_pedal_is_the_trackers_law() -> None:
+    cfg = ExpertConfig().tracker
+    # Above the limit a brake, below it a throttle, in either direction of motion; clamped to the pedal's range.
+    assert speed_limit_pedal(2.0, 1.0, PARAMS, cfg) == pytest.approx(-cfg.speed_gain / PARAMS.max_brake)
+    assert speed_limit_pedal(-2.0, 1.0, PARAMS, cfg) == pytest.approx(-cfg.speed_gain / PARAMS.max_brake)
+    assert speed_limit_pedal(0.8, 1.0, PARAMS, cfg) == pytest.approx(0.2 * cfg.speed_gain / PARAMS.max_accel)
+    assert speed_limit_pedal(1.0, 1.0, PARAMS, cfg) == 0.0
+    assert speed_limit_pedal(9.0, 1.0, PARAMS, cfg) == -1.0
+
+
+def _drive_lane_end(config: ExpertConfig, seed: int) -> tuple[list[tuple[float, float, float, str]], dict]:
+    """(speed, pedal, distance of the centre to the slot centre, reason) of each step of a street episode with the
+    planter closing the lane, without pedestrians, and the last info."""
+    env = _env("parallel", max_pedestrians=0, layout_kwargs={"par_lane_end_prob": 1.0})
+    obs, _ = env.reset(seed=seed)
+    expert = ParkingExpert(config, snap=True)
+    expert.reset(env)
+    t = env.unwrapped.scene.target
+    steps = []
+    for _ in range(300):
+        action = expert.act(obs)
+        e = env.unwrapped.ego
+        steps.append(
+            (
+                float(obs["agent_pos"][0]),
+                float(action[0]),
+                math.hypot(e.x - t.x, e.y - t.y),
+                expert.last_reason,
+            )
+        )
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
+    return steps, info
+
+
+def test_obstacle_slow_speed_caps_the_experts_pedal_near_obstacles_and_still_parks() -> None:
+    """``ExpertConfig.obstacle_slow_speed``: near the planter and the parked cars the pedal is at most the speed
+    law's (snapped to the bins), never within the goal radius; the car drives slower and still parks. Off, no step
+    is limited."""
+    cfg = ExpertConfig(obstacle_slow_speed=1.0)
+    free, info_free = _drive_lane_end(ExpertConfig(), seed=3)
+    slow, info_slow = _drive_lane_end(cfg, seed=3)
+    assert info_free["is_success"] and info_slow["is_success"]
+    assert "slow" not in {r for *_, r in free}
+    limited = [(v, pedal, d) for v, pedal, d, r in slow if r == "slow"]
+    assert len(limited) >= 5
+    for v, pedal, d in limited:
+        law = DEFAULT_ACTION_BINS.snap(np.array([speed_limit_pedal(v, 1.0, PARAMS, cfg.tracker), 0.0, 0.0]))[
+            0
+        ]
+        assert pedal <= law + 1e-6
+        assert d > cfg.obstacle_slow_goal_radius
+    # Seed 3 reverses in at almost 2 m/s: the law brakes it down to the limit and holds it there; the run is longer.
+    assert min(pedal for _, pedal, _ in limited) < 0.0
+    assert max(abs(v) for v, *_ in limited[10:]) <= 1.05
+    assert len(slow) > len(free)

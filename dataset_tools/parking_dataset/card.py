@@ -184,6 +184,12 @@ def _making_text(info: dict[str, Any]) -> str:
             f"\n- the expert's pedestrian guard checks the `{yield_path}` path (`YieldConfig.path`; the car's own arc "
             "at its wheel angle rather than only its plan)"
         )
+    slow = settings.get("expert_obstacle_slow")
+    if slow is not None:
+        lane_ends += (
+            f"\n- the expert keeps to {slow:g} m/s where its arc comes near an obstacle away from the slot "
+            "(`ExpertConfig.obstacle_slow_speed`)"
+        )
     return f"""- generator: `parking-dataset record`, settings fingerprint `{info["settings_fingerprint"]}`; full
   settings in `meta/parking_dataset.json`
 - target slots: split `{settings["slot_split"]}` (E2E Parking's protocol: train on even slots, evaluate on odd ones){lane_ends}

@@ -199,6 +199,15 @@ def build_parser() -> argparse.ArgumentParser:
         "policy sees), or plan_or_arc",
     )
     rec.add_argument(
+        "--expert-obstacle-slow",
+        type=float,
+        default=None,
+        metavar="V",
+        help="the expert driver keeps to V m/s where its outline swept 2 m along its arc comes within 0.3 m of an "
+        "obstacle, away from the slot (ExpertConfig.obstacle_slow_speed; the policy's obstacle_slow_speed rule "
+        "as labels). Default: off",
+    )
+    rec.add_argument(
         "--max-steps",
         type=int,
         default=None,
@@ -365,6 +374,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
         start_side=args.start_side,
         expert_opening_margin=args.expert_opening_margin,
         expert_yield_path=args.expert_yield_path,
+        expert_obstacle_slow=args.expert_obstacle_slow,
         min_pedestrians=args.min_pedestrians,
         pedestrian_start_window_s=args.pedestrian_start_window,
         pedestrian_crossing_share=args.pedestrian_crossing_share,

@@ -33,18 +33,22 @@ def make_driver(
     expert_opening_margin: float | None = None,
     replan_while_moving: bool = False,
     yield_path: str = "plan",
+    obstacle_slow: float | None = None,
 ) -> Driver:
     """Build the driver called ``name``: ``expert``, ``dagger`` (``policy_path`` drives, the expert labels; see
     ``lerobot_parkformer.dagger``) or ``package.module:callable`` (a class or factory). ``expert_opening_margin``:
     the expert's street plans hold their opening to this clearance (``gym_parking.expert.with_opening_margin``).
     ``replan_while_moving``: dagger only, the labelling expert re-plans on the move (``ExpertConfig``).
-    ``yield_path``: whose swept path the expert's pedestrian guard checks (``YieldConfig.path``)."""
+    ``yield_path``: whose swept path the expert's pedestrian guard checks (``YieldConfig.path``).
+    ``obstacle_slow``: expert only, its speed limit near obstacles, m/s (``ExpertConfig.obstacle_slow_speed``)."""
     if expert_opening_margin is not None and name not in (DAGGER, EXPERT):
         raise ValueError(f"expert_opening_margin applies to the expert and dagger drivers, not {name!r}")
     if replan_while_moving and name != DAGGER:
         raise ValueError(f"replan_while_moving applies to the dagger driver, not {name!r}")
     if yield_path != "plan" and name not in (DAGGER, EXPERT):
         raise ValueError(f"yield_path applies to the expert and dagger drivers, not {name!r}")
+    if obstacle_slow is not None and name != EXPERT:
+        raise ValueError(f"obstacle_slow applies to the expert driver, not {name!r}")
     if name == DAGGER:
         if policy_path is None:
             raise ValueError("The dagger driver needs the policy checkpoint that drives (--dagger PATH)")
@@ -70,7 +74,7 @@ def make_driver(
             ) from err
         # The expert snaps its own control to the dataset's bins, so what it believes it commanded is what the env
         # executes (the recorder snaps again, which leaves a snapped value unchanged).
-        config = ExpertConfig(yielding=YieldConfig(path=yield_path))
+        config = ExpertConfig(yielding=YieldConfig(path=yield_path), obstacle_slow_speed=obstacle_slow or 0.0)
         if expert_opening_margin is not None:
             config = with_opening_margin(config, expert_opening_margin)
         return ParkingExpert(config, snap=DEFAULT_ACTION_BINS)
@@ -93,4 +97,5 @@ def driver_for(settings: RecordSettings) -> Driver:
         settings.expert_opening_margin,
         settings.dagger_replan_moving,
         settings.expert_yield_path,
+        settings.expert_obstacle_slow,
     )

@@ -39,6 +39,7 @@ _LATER_FIELDS: dict[str, Any] = {
     "expert_opening_margin": None,
     "dagger_replan_moving": False,
     "expert_yield_path": "plan",
+    "expert_obstacle_slow": None,
     "min_pedestrians": PedestrianTraffic.min_count,
     "pedestrian_start_window_s": PedestrianTraffic.start_window_s,
     "pedestrian_crossing_share": PedestrianTraffic.crossing_share,
@@ -153,6 +154,9 @@ class RecordSettings:
     """Whose swept path the expert's pedestrian guard checks, driving or labelling (``YieldConfig.path``): ``plan``
     (its planned path: the labels of every set before session 37), ``arc`` (the car's own arc at its road-wheel
     angle in the gear it asks for: waits that follow what the policy sees) or ``plan_or_arc``."""
+    expert_obstacle_slow: float | None = None
+    """The expert driver's speed limit near obstacles, m/s (``ExpertConfig.obstacle_slow_speed``, with its
+    look-ahead, margin and goal radius at their defaults); None: no limit (every set before session 53)."""
 
     def __post_init__(self) -> None:
         if self.episodes < 1:
@@ -186,6 +190,12 @@ class RecordSettings:
         m = self.expert_opening_margin
         if m is not None and not (math.isfinite(m) and m > 0):
             raise ValueError(f"expert_opening_margin must be a positive number of metres, got {m}")
+        v = self.expert_obstacle_slow
+        if v is not None and (not (math.isfinite(v) and v > 0) or self.driver != "expert"):
+            raise ValueError(
+                f"expert_obstacle_slow must be a positive speed, m/s, with the expert driver; got {v} with "
+                f"driver {self.driver!r}"
+            )
         from gym_parking.expert.controller import YIELD_PATHS
 
         if self.expert_yield_path not in YIELD_PATHS:

@@ -122,6 +122,12 @@ def pedal_for(accel: float, params: VehicleParams) -> float:
     return float(max(-1.0, accel / params.max_brake))
 
 
+def speed_limit_pedal(speed: float, limit: float, params: VehicleParams, cfg: TrackerConfig) -> float:
+    """The tracker's speed law towards ``limit`` (m/s) for a car at signed ``speed``: the pedal of
+    ``cfg.speed_gain * (limit - |speed|)`` (a throttle below the limit, a brake above it)."""
+    return pedal_for(cfg.speed_gain * (limit - abs(speed)), params)
+
+
 @dataclass
 class TrackerOutput:
     """One control decision of the tracker."""

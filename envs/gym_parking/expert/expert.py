@@ -26,8 +26,16 @@ import numpy as np
 
 from ..env import ParkingEnv, slot_errors
 from ..vehicle import VehicleParams, gear_change_pending, wrap_angle
-from .controller import PathTracker, PedestrianGuard, TrackerConfig, YieldConfig, arc_path
-from .geometry import ClearanceMap, centre_to_rear
+from .controller import (
+    PathTracker,
+    PedestrianGuard,
+    TrackerConfig,
+    YieldConfig,
+    arc_path,
+    arc_poses,
+    speed_limit_pedal,
+)
+from .geometry import ClearanceMap, centre_to_rear, footprint_template
 from .planner import OPENING_LENGTH, GoalSpec, Planner, PlannerConfig, PlanResult
 
 
@@ -101,6 +109,19 @@ class ExpertConfig:
     see, wanted. False gives the labels of the DAgger sets of sessions 11-24."""
     moving_replan_interval: int = 5
     """... after a fresh path that starts the other way (or none), steps before the next try on the move."""
+    obstacle_slow_speed: float = 0.0
+    """Speed limit near obstacles, m/s (0: off, the expert of every set before session 53). Where the car's
+    outline, inflated by ``obstacle_slow_margin`` and swept ``obstacle_slow_lookahead`` m along its current arc (the
+    road-wheel angle it has, in the gear it moves in, or asks for at a standstill), meets a static obstacle, the
+    pedal is at most the tracker's speed law towards the limit (:func:`~gym_parking.expert.controller.speed_limit_pedal`).
+    The same rule as the policy's ``obstacle_slow_speed`` (session 52), here on the scene's geometry rather than a
+    BEV raster, so a policy trained on these labels sees slowed approaches the rule would make."""
+    obstacle_slow_lookahead: float = 2.0
+    """... metres of arc swept, past the pose the car stands at."""
+    obstacle_slow_margin: float = 0.3
+    """... how far the outline is inflated, m."""
+    obstacle_slow_goal_radius: float = 1.5
+    """... no limit within this distance of the slot centre, m (0: everywhere)."""
 
 
 def expert_config_from_dict(data: dict[str, Any]) -> ExpertConfig:
@@ -208,7 +229,8 @@ class ParkingExpert:
         self._moving_replan_wait = 0
         self.last_reason = ""
         """Why the last action: one of ``controller.TRACKER_REASONS``, "yield" (held for a pedestrian), "shift" (a
-        gear change asked for on the move, braked) or "no_plan"."""
+        gear change asked for on the move, braked), "slow" (the pedal lowered by ``obstacle_slow_speed``) or
+        "no_plan"."""
 
     def planned_path_xy(self) -> np.ndarray | None:
         """(N, 2) world body-centre points of the path the expert is following now (for drawing), or None."""
@@ -243,6 +265,7 @@ class ParkingExpert:
         region = (min(e.x, t.x) - m, min(e.y, t.y) - m, max(e.x, t.x) + m, max(e.y, t.y) + m)
         t0 = time.perf_counter()
         self.cmap = ClearanceMap(scene, region=region)
+        self._template = footprint_template(self.params)
         self.guard = PedestrianGuard(self.params, cfg.yielding)
         self._clear_episode_state()
         self._plan_from(centre_to_rear(e.x, e.y, e.yaw, self.params.rear_axle_offset))
@@ -362,6 +385,11 @@ class ParkingExpert:
             return np.array([-1.0, steer / p.max_steer, float(gear)], dtype=np.float32)
         pedal = out.pedal
         self.last_reason = out.reason
+        if self.config.obstacle_slow_speed > 0 and not self.tracker.finished:
+            limited = self._obstacle_slow(rear, centre, speed, steer, pedal, out.reverse)
+            if limited < pedal:
+                pedal = limited
+                self.last_reason = "slow"
         if not self.tracker.finished:
             swept, times = self._yield_path(rear, speed, steer, out.reverse)
             if self.guard.must_hold(obs["pedestrians"], centre, swept, times):
@@ -376,6 +404,33 @@ class ParkingExpert:
                 self.last_reason = "shift"
             action = braked
         return np.array(action, dtype=np.float32)
+
+    def _obstacle_slow(
+        self,
+        rear: tuple[float, float, float],
+        centre: tuple[float, float, float],
+        speed: float,
+        steer: float,
+        pedal: float,
+        reverse: bool,
+    ) -> float:
+        """The pedal under ``ExpertConfig.obstacle_slow_speed``: ``pedal`` itself, or the speed law's lower pedal
+        where the car moves (or pulls away) and its outline swept along its arc comes within the margin of an
+        obstacle, away from the slot."""
+        cfg, p = self.config, self.params
+        moving = abs(speed) >= p.standstill_speed
+        if not moving and pedal <= 0.0:
+            return pedal
+        t = self.env.scene.target
+        if math.hypot(centre[0] - t.x, centre[1] - t.y) <= cfg.obstacle_slow_goal_radius:
+            return pedal
+        direction = (-1 if speed < 0 else 1) if moving else (-1 if reverse else 1)
+        poses = arc_poses(
+            rear, direction, math.tan(steer) / p.wheelbase, cfg.obstacle_slow_lookahead, step=0.25
+        )[1:]
+        if not (self.cmap.pose_clearance(poses, self._template) < cfg.obstacle_slow_margin).any():
+            return pedal
+        return min(pedal, speed_limit_pedal(speed, cfg.obstacle_slow_speed, p, cfg.tracker))
 
     def _swept(self, rear: tuple[float, float, float], speed: float) -> tuple[np.ndarray, np.ndarray]:
         """Rear-axle poses the car occupies now and along its path ahead, with the forecast times it gets there."""
