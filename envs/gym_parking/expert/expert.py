@@ -421,8 +421,7 @@ class ParkingExpert:
         moving = abs(speed) >= p.standstill_speed
         if not moving and pedal <= 0.0:
             return pedal
-        t = self.env.scene.target
-        if math.hypot(centre[0] - t.x, centre[1] - t.y) <= cfg.obstacle_slow_goal_radius:
+        if math.hypot(centre[0] - self.slot[0], centre[1] - self.slot[1]) <= cfg.obstacle_slow_goal_radius:
             return pedal
         direction = (-1 if speed < 0 else 1) if moving else (-1 if reverse else 1)
         poses = arc_poses(
