@@ -3,7 +3,8 @@
 #   run_rows.sh street : smd2gohl and smsgohl, street, full protocol, side by side (the primary reading)
 #   run_rows.sh more   : smsgohlsg (street; + session 52's limit with the 1.5 m radius) and smsgohml (lot; + the
 #                        lot-only mirror ensemble), side by side
-#   run_rows.sh lot2   : smd2gohml (lot), alone
+#   run_rows.sh lot2   : smd2gohml (lot; the control under the lot-only mirror ensemble) and smd2gohlsg (street;
+#                        the control + the limit with the 1.5 m radius, addendum 73), side by side
 source docs/results/hold_box_2026-12-24/common.sh
 stack='{"decoding": "steer_mean", "pedestrian_guard": "arc_resume", "pedestrian_guard_unstall_steps": 10,
   "pedestrian_guard_lookahead_m": 2.0, "obstacle_brake": true, "park_hold": true}'
@@ -19,7 +20,7 @@ case $1 in
     copy_with smsgohlsg smsgohl "$slow"; copy_with smsgohml smsgohl '{"mirror_ensemble": true}'
     bench smsgohlsg parallel & bench smsgohml perpendicular & wait ;;
   lot2)
-    copy_with smd2gohml smd2gohl '{"mirror_ensemble": true}'
-    bench smd2gohml perpendicular ;;
+    copy_with smd2gohml smd2gohl '{"mirror_ensemble": true}'; copy_with smd2gohlsg smd2gohl "$slow"
+    bench smd2gohml perpendicular & bench smd2gohlsg parallel & wait ;;
   *) echo "usage: run_rows.sh street|more|lot2" >&2; exit 2 ;;
 esac
