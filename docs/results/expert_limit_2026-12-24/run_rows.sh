@@ -5,6 +5,8 @@
 #                        lot-only mirror ensemble), side by side
 #   run_rows.sh lot2   : smd2gohml (lot; the control under the lot-only mirror ensemble) and smd2gohlsg (street;
 #                        the control + the limit with the 1.5 m radius, addendum 73), side by side
+#   run_rows.sh pair2  : the seed-1012 pair (train_c.sh, addendum 74): smc2gohl and smscgohl, then smc2gohlsg and
+#                        smscgohlsg, street, two at a time
 source docs/results/hold_box_2026-12-24/common.sh
 stack='{"decoding": "steer_mean", "pedestrian_guard": "arc_resume", "pedestrian_guard_unstall_steps": 10,
   "pedestrian_guard_lookahead_m": 2.0, "obstacle_brake": true, "park_hold": true}'
@@ -12,6 +14,7 @@ slow='{"obstacle_slow_speed": 1.0, "obstacle_slow_lookahead_m": 2.0, "obstacle_s
   "obstacle_slow_goal_radius_m": 1.5}'
 net() { [ -d /tmp/pf_$1 ] || cp -r /tmp/pf_$2/checkpoints/last/pretrained_model /tmp/pf_$1; }
 net md2 mad2; net ms mas
+[ -d /tmp/pf_mac2 ] && net mc2 mac2 && net msc masc
 case $1 in
   street)
     copy_with smd2gohl md2 "$stack"; copy_with smsgohl ms "$stack"
@@ -22,5 +25,10 @@ case $1 in
   lot2)
     copy_with smd2gohml smd2gohl '{"mirror_ensemble": true}'; copy_with smd2gohlsg smd2gohl "$slow"
     bench smd2gohml perpendicular & bench smd2gohlsg parallel & wait ;;
-  *) echo "usage: run_rows.sh street|more|lot2" >&2; exit 2 ;;
+  pair2)
+    copy_with smc2gohl mc2 "$stack"; copy_with smscgohl msc "$stack"
+    copy_with smc2gohlsg smc2gohl "$slow"; copy_with smscgohlsg smscgohl "$slow"
+    bench smc2gohl parallel & bench smscgohl parallel & wait
+    bench smc2gohlsg parallel & bench smscgohlsg parallel & wait ;;
+  *) echo "usage: run_rows.sh street|more|lot2|pair2" >&2; exit 2 ;;
 esac
