@@ -27,6 +27,7 @@ fi
 if [ -f "$D/table_smscgohlsg_parallel.json.gz" ]; then
   pair smscgohl_smscgohlsg_parallel "$D/table_smscgohl_parallel.json.gz" "$D/table_smscgohlsg_parallel.json.gz"
   pair smc2gohl_smc2gohlsg_parallel "$D/table_smc2gohl_parallel.json.gz" "$D/table_smc2gohlsg_parallel.json.gz"
+  pair smc2gohlsg_smscgohlsg_parallel "$D/table_smc2gohlsg_parallel.json.gz" "$D/table_smscgohlsg_parallel.json.gz"
 fi
 pooled() {  # pooled LABEL PAIRED_NAME...: won / lost summed over paired JSONs, exact sign test (two-sided)
   python - "$D" "$@" <<'PY'
@@ -48,6 +49,7 @@ if [ -f "$D/paired_smc2gohl_smc2gohlsg_parallel.json" ]; then
   pooled "rule on labels, both pairs" smsgohl_smsgohlsg_parallel smscgohl_smscgohlsg_parallel
   [ -f "$D/paired_smd2gohl_smd2gohlsg_parallel.json" ] && \
     pooled "rule on control, both pairs" smd2gohl_smd2gohlsg_parallel smc2gohl_smc2gohlsg_parallel
+  pooled "labels under the rule, both pairs" smd2gohlsg_smsgohlsg_parallel smc2gohlsg_smscgohlsg_parallel
 fi
 for row in smsgohml smd2gohml; do
   [ -f "$D/table_${row}_perpendicular.json.gz" ] && pair "smdgohml_${row}_perpendicular" \
