@@ -841,6 +841,13 @@ def test_obstacle_slow_speed_caps_the_experts_pedal_near_obstacles_and_still_par
         ]
         assert pedal <= law + 1e-6
         assert d > cfg.obstacle_slow_goal_radius
+    for bad in (
+        {"obstacle_slow_speed": -1.0},
+        {"obstacle_slow_speed": float("nan")},
+        {"obstacle_slow_lookahead": 0.0},
+    ):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            ExpertConfig(**bad)
     # Seed 3 reverses in at almost 2 m/s: the law brakes it down to the limit and holds it there; the run is longer.
     assert min(pedal for _, pedal, _ in limited) < 0.0
     assert max(abs(v) for v, *_ in limited[10:]) <= 1.05

@@ -123,6 +123,16 @@ class ExpertConfig:
     obstacle_slow_goal_radius: float = 1.5
     """... no limit within this distance of the slot centre, m (0: everywhere)."""
 
+    def __post_init__(self) -> None:
+        for name in ("obstacle_slow_speed", "obstacle_slow_margin", "obstacle_slow_goal_radius"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"ExpertConfig.{name} must be a finite number >= 0, got {v}")
+        if not (math.isfinite(self.obstacle_slow_lookahead) and self.obstacle_slow_lookahead > 0):
+            raise ValueError(
+                f"ExpertConfig.obstacle_slow_lookahead must be a positive length, m, got {self.obstacle_slow_lookahead}"
+            )
+
 
 def expert_config_from_dict(data: dict[str, Any]) -> ExpertConfig:
     """An ``ExpertConfig`` with the fields of ``data`` replaced (a JSON-able dict, e.g. from a command line:
