@@ -207,6 +207,13 @@ class ParkformerConfig(PreTrainedConfig):
     and only a reversing car's by its mean. Session 45's traces put the mean's cost on the forward pass (it swings
     early, and the car stands at the shift with the wrong lock) and its gain on the reverse (where greedy flips
     between the two full locks). Reads the raw gear from the checkpoint's saved preprocessor, as above."""
+    pedal_mean_moving: bool = False
+    """Exploratory, not in the paper (session 54; greedy or ``decoding="steer_mean"`` only): each pedal token of a
+    moving car (raw |speed| at least ``standstill_speed``) is the bin nearest the expected pedal of its
+    distribution instead of its arg-max; a standing car's pedal stays the arg-max, so pulling away is decided as
+    before. Where the network hesitates between throttle and brake (the lane end's planter, session 48's traces:
+    it throttles 0.9 s before the expert does), the mean is a coast or a light brake, not a throttle. Reads the raw
+    speed from the checkpoint's saved preprocessor."""
     mirror_ensemble: bool = False
     """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token
     from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the
@@ -428,6 +435,11 @@ class ParkformerConfig(PreTrainedConfig):
         ):
             if value not in allowed:
                 raise ValueError(f"ParkformerConfig.{name} must be one of {allowed}, got {value!r}")
+        if self.pedal_mean_moving and self.decoding not in ("greedy", "steer_mean"):
+            raise ValueError(
+                "pedal_mean_moving decodes the pedal by its mean and needs decoding='greedy' or 'steer_mean', "
+                f"got decoding={self.decoding!r} (which decides the pedal otherwise)"
+            )
         if self.steer_mean_window is not None and not self.steer_mean_window > 0:
             raise ValueError(
                 f"steer_mean_window must be > 0 (fraction of full lock), got {self.steer_mean_window}"

@@ -329,6 +329,8 @@ class ControlDecoder(nn.Module):
         steer_window: float | None = None,
         steer_mean_rows: Tensor | None = None,
         members: list[tuple[ControlDecoder, Tensor]] | None = None,
+        pedal_values: Tensor | None = None,
+        pedal_mean_rows: Tensor | None = None,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
 
@@ -345,6 +347,10 @@ class ControlDecoder(nn.Module):
         arg-max bin only: the mean of a two-peaked distribution (keep this lock or swing to the other) lies between
         the peaks, a steer neither choice asks for; the windowed mean stays in the arg-max's peak.
         ``steer_mean_rows`` (B,) bool: the rows decoded so; the others' steer is the arg-max (None: every row).
+
+        ``pedal_values`` (n_pedal,) float with ``pedal_mean_rows`` (B,) bool, greedy or steer mean only
+        (``pedal_mean_moving``; the pedal bins start at id 0): at every pedal position (0, 3, 6, ...) those rows'
+        token is the bin nearest the distribution's expected pedal; the other rows' pedal stays the arg-max.
 
         ``mirror_perm`` (B, vocab) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed
         by their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
@@ -400,6 +406,12 @@ class ControlDecoder(nn.Module):
                 tok_go = logits.masked_fill(~go_ids, float("-inf")).argmax(dim=-1)
                 tok_stop = logits.masked_fill(go_ids, float("-inf")).argmax(dim=-1)
                 tok = torch.where(go, tok_go, tok_stop)
+            elif pedal_values is not None and s % 3 == 0:
+                probs = torch.softmax(logits[:, : pedal_values.shape[0]], dim=-1)
+                mean = probs @ pedal_values  # (B,) expected pedal, -1 (full brake) to 1 (full throttle)
+                tok = (mean[:, None] - pedal_values).abs().argmin(dim=-1)
+                if pedal_mean_rows is not None:
+                    tok = torch.where(pedal_mean_rows.to(tok.device), tok, logits.argmax(dim=-1))
             elif steer_values is not None and s % 3 == 1:
                 n_st = steer_values.shape[0]
                 steer_logits = logits[:, steer_offset : steer_offset + n_st]
@@ -623,6 +635,7 @@ class ParkformerModel(nn.Module):
         mirror_rows: Tensor | None = None,
         steer_mean_rows: Tensor | None = None,
         members: list[tuple[ParkformerModel, Tensor]] | None = None,
+        pedal_mean_rows: Tensor | None = None,
     ) -> Tensor:
         """memory -> actions (B, n_steps, 3) in env units, decoding only the 3 n_steps control tokens needed.
 
@@ -632,6 +645,7 @@ class ParkformerModel(nn.Module):
         image of these rows and by the other rows themselves; each token comes from the mixture of the two
         (:meth:`ControlDecoder.generate`).
         ``steer_mean_rows`` (B,) bool (``decoding="steer_mean"``): the rows whose steer is the mean; None: all.
+        ``pedal_mean_rows`` (B,) bool (``pedal_mean_moving``): the rows whose pedal is the mean; None: none.
         ``members`` (``ensemble_paths``): further (network, memory) pairs decoded with this one, each token from the
         mean of their distributions (:meth:`ControlDecoder.generate`); their vocabulary must be this one's.
         """
@@ -656,6 +670,8 @@ class ParkformerModel(nn.Module):
             steer_window=self.config.steer_mean_window,
             steer_mean_rows=steer_mean_rows,
             members=[(net.decoder, mem) for net, mem in members or []],
+            pedal_values=None if pedal_mean_rows is None else tok.axis_values(0),
+            pedal_mean_rows=pedal_mean_rows,
         )
         return tok.decode(ids)
 
@@ -798,6 +814,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             or policy.config.mirror_ensemble
             or policy.config.obstacle_brake
             or policy.config.obstacle_slow_speed > 0
+            or policy.config.pedal_mean_moving
             or policy.config.park_hold
             or bool(policy.config.ensemble_paths)
         )
@@ -945,6 +962,7 @@ class ParkformerPolicy(PreTrainedPolicy):
             mirror_rows=mirror_rows,
             steer_mean_rows=self._steer_mean_rows(batch),
             members=members,
+            pedal_mean_rows=self._pedal_mean_rows(batch),
         )
 
     @torch.no_grad()
@@ -963,6 +981,7 @@ class ParkformerPolicy(PreTrainedPolicy):
                 mirror_rows=mirror_rows,
                 steer_mean_rows=self._steer_mean_rows(batch),
                 members=members,
+                pedal_mean_rows=self._pedal_mean_rows(batch),
             )
             self._action_queue.extend(actions.transpose(0, 1))
         action = self._action_queue.popleft()
@@ -1107,6 +1126,7 @@ class ParkformerPolicy(PreTrainedPolicy):
                 mirror_rows=mirror_rows,
                 steer_mean_rows=self._steer_mean_rows(batch),
                 members=members,
+                pedal_mean_rows=self._pedal_mean_rows(batch),
             )[:, 0]
             forced, forced_held = self.guard(batch, forced)  # the forced gear may point the arc elsewhere
             if cfg.pedestrian_guard_pullaway_check_m > 0:
@@ -1329,6 +1349,13 @@ class ParkformerPolicy(PreTrainedPolicy):
         if not cfg.steer_mean_in_forward:
             rows &= self._raw_state_entry(batch, GEAR_STATE_INDEX, "steer_mean_in_forward=False") > 0.5
         return rows
+
+    def _pedal_mean_rows(self, batch: dict[str, Tensor]) -> Tensor | None:
+        """(B,) bool rows whose pedal is decoded by its mean under ``pedal_mean_moving``: the moving cars; None
+        (no row) with the option off."""
+        if not self.config.pedal_mean_moving:
+            return None
+        return ~self._standing(batch, "pedal_mean_moving")
 
     def _standing(self, batch: dict[str, Tensor], needed_by: str) -> Tensor:
         """(B,) bool: the cars whose raw |speed| is below ``standstill_speed``."""

@@ -1,5 +1,6 @@
 """ParkformerPolicy: inference API, decoding, checkpoints, validation, processors."""
 
+import math
 from types import SimpleNamespace
 
 import pytest
@@ -192,6 +193,55 @@ def test_steer_mean_in_forward_false_keeps_a_forward_cars_steer_greedy():
     moving_reverse = reverse & (torch.arange(16) >= 8)
     torch.testing.assert_close(both[moving_reverse], mean[moving_reverse])
     torch.testing.assert_close(both[~moving_reverse], greedy[~moving_reverse])
+
+
+def test_pedal_mean_moving_takes_the_expected_pedal_of_a_moving_car_only():
+    policy, obs = _half_standing(seed=8)  # rows 0-7 stand, 8-15 drive at 1 m/s
+    model, tok = policy.model, policy.model.tokenizer
+    greedy = policy.predict_action_chunk(obs)
+    policy.config.pedal_mean_moving = True
+    with pytest.raises(ValueError, match="pedal_mean_moving"):  # reads the raw speed
+        policy.predict_action_chunk(obs)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))  # normalized state = raw state
+    chunk = policy.predict_action_chunk(obs)
+    _in_bins(chunk, policy.config.action_bins)
+    torch.testing.assert_close(chunk[:8], greedy[:8])  # standing: greedy, every token
+    memory, _ = model.encode(obs)
+    values = tok.axis_values(0)
+    expected = model.first_pedal_distribution(memory) @ values
+    nearest = values[(expected[:, None] - values).abs().argmin(-1)]
+    torch.testing.assert_close(chunk[8:, 0, 0], nearest[8:])
+    assert (chunk[8:, 0, 0] != greedy[8:, 0, 0]).any()  # an untrained net: the mean moves some pedals
+    policy.reset()
+    torch.testing.assert_close(policy.select_action(obs), chunk[:, 0])
+
+
+def test_pedal_mean_moving_coasts_where_the_network_splits_between_throttle_and_brake():
+    """A head with 60 % on one throttle bin and 40 % on the full brake: arg-max throttles, the mean coasts."""
+    policy, obs = _half_standing(seed=9)
+    policy._state_stats = (torch.zeros(4), torch.ones(4))
+    model, tok = policy.model, policy.model.tokenizer
+    values = tok.axis_values(0)
+    go = int((values - 0.49).abs().argmin())
+    bias = torch.zeros(tok.vocab_size)
+    bias[: values.shape[0]] = -40.0  # every pedal bin but two carries no mass
+    bias[go], bias[0] = math.log(0.6), math.log(0.4)  # bin 0 is the full brake, -1
+    with torch.no_grad():
+        model.decoder.head.weight.zero_()
+        model.decoder.head.bias.copy_(bias)
+    assert (policy.predict_action_chunk(obs)[..., 0] == values[go]).all()  # greedy throttles, every row
+    policy.config.pedal_mean_moving = True
+    pedal = policy.predict_action_chunk(obs)[..., 0]
+    assert (pedal[:8] == values[go]).all()  # a standing car pulls away as before
+    mean = 0.6 * values[go] - 0.4
+    assert (pedal[8:] == values[(mean - values).abs().argmin()]).all() and (pedal[8:] < 0).all()
+
+
+def test_pedal_mean_moving_needs_a_decoding_that_leaves_the_pedal_greedy():
+    for decoding in ("pedal_mass", "sample", "sample_standing"):
+        with pytest.raises(ValueError, match="pedal_mean_moving"):
+            tiny_config(pedal_mean_moving=True, decoding=decoding)
+    tiny_config(pedal_mean_moving=True, decoding="steer_mean")
 
 
 def test_steer_mean_window_must_be_positive():

@@ -626,6 +626,8 @@ def decoding_of(policy_path: str | Path) -> str | None:
         parts += [
             f"{k}={cfg[k]}" for k, default in STEER_MEAN_OPTIONS.items() if cfg.get(k, default) != default
         ]
+    if cfg.get("pedal_mean_moving"):
+        parts.append("pedal_mean_moving=True")
     if cfg.get("mirror_ensemble"):
         scenarios = cfg.get("mirror_ensemble_scenarios") or ["perpendicular"]  # the option's default
         parts.append(f"mirror_ensemble=True on {'+'.join(scenarios)}")
