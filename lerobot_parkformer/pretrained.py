@@ -26,6 +26,13 @@ wider opening (``--expert-opening-margin 0.5``) and a fixed-label slot-ahead lot
 ``parkformer_bev_dagger5_cpu``, ``parkformer_bev_dagger6_cpu``, ``parkformer_bev_dagger6_5k_cpu`` and
 ``parkformer_bev_ahead_cpu`` still ship."""
 
+STACK_CHECKPOINT = "parkformer_bev_stack_cpu"
+"""The project's best closed-loop configuration so far, *not* ParkFormer alone: a 1,000-step mirror-augmented
+fine-tune of the default (session 53's re-trained control) under session 48's decoding options and test-time rules
+(``decoding="steer_mean"``, the pedestrian guard ``arc_resume`` with a 2 m look-ahead and a stall breaker, the
+obstacle brake, the park hold, the lot-only mirror ensemble), all set in its ``config.json``. The benchmark names
+the rules under its table. See its ``TRAINING.md`` and ``docs/benchmark.md`` "Results (session 54)"."""
+
 
 def available_checkpoints() -> list[str]:
     """Names of the embedded checkpoints."""
