@@ -214,6 +214,11 @@ class ParkformerConfig(PreTrainedConfig):
     before. Where the network hesitates between throttle and brake (the lane end's planter, session 48's traces:
     it throttles 0.9 s before the expert does), the mean is a coast or a light brake, not a throttle. Reads the raw
     speed from the checkpoint's saved preprocessor."""
+    pedal_mean_throttle_only: bool = False
+    """``pedal_mean_moving`` only (session 54, exploratory): the mean replaces the arg-max only where the arg-max is
+    a throttle and the mean is lower, so a throttle may shrink to a coast or a brake but a brake is never softened.
+    Session 54's first reading of ``pedal_mean_moving`` lost street runs to parked-car hits, where softened brakes
+    are the suspect."""
     mirror_ensemble: bool = False
     """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token
     from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the
@@ -440,6 +445,8 @@ class ParkformerConfig(PreTrainedConfig):
                 "pedal_mean_moving decodes the pedal by its mean and needs decoding='greedy' or 'steer_mean', "
                 f"got decoding={self.decoding!r} (which decides the pedal otherwise)"
             )
+        if self.pedal_mean_throttle_only and not self.pedal_mean_moving:
+            raise ValueError("pedal_mean_throttle_only refines pedal_mean_moving, which is off")
         if self.steer_mean_window is not None and not self.steer_mean_window > 0:
             raise ValueError(
                 f"steer_mean_window must be > 0 (fraction of full lock), got {self.steer_mean_window}"

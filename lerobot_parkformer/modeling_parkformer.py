@@ -331,6 +331,7 @@ class ControlDecoder(nn.Module):
         members: list[tuple[ControlDecoder, Tensor]] | None = None,
         pedal_values: Tensor | None = None,
         pedal_mean_rows: Tensor | None = None,
+        pedal_mean_throttle_only: bool = False,
     ) -> Tensor:
         """memory (B, N, D), allowed (>= n_tokens, vocab) bool ids per position -> tokens (B, n_tokens).
 
@@ -350,7 +351,9 @@ class ControlDecoder(nn.Module):
 
         ``pedal_values`` (n_pedal,) float with ``pedal_mean_rows`` (B,) bool, greedy or steer mean only
         (``pedal_mean_moving``; the pedal bins start at id 0): at every pedal position (0, 3, 6, ...) those rows'
-        token is the bin nearest the distribution's expected pedal; the other rows' pedal stays the arg-max.
+        token is the bin nearest the distribution's expected pedal; the other rows' pedal stays the arg-max. With
+        ``pedal_mean_throttle_only`` the mean's bin is taken only where the arg-max is a throttle and the mean's bin
+        lies below it (a throttle may shrink, a brake is never softened).
 
         ``mirror_perm`` (B, vocab) long (``mirror_ensemble``): the memory is (2B, N, D), the observations followed
         by their mirror images (:func:`~lerobot_parkformer.mirror.paired_batch`), and the result is (B, n_tokens).
@@ -410,8 +413,17 @@ class ControlDecoder(nn.Module):
                 probs = torch.softmax(logits[:, : pedal_values.shape[0]], dim=-1)
                 mean = probs @ pedal_values  # (B,) expected pedal, -1 (full brake) to 1 (full throttle)
                 tok = (mean[:, None] - pedal_values).abs().argmin(dim=-1)
-                if pedal_mean_rows is not None:
-                    tok = torch.where(pedal_mean_rows.to(tok.device), tok, logits.argmax(dim=-1))
+                greedy_tok = logits.argmax(dim=-1)
+                use = (
+                    pedal_mean_rows.to(tok.device)
+                    if pedal_mean_rows is not None
+                    else torch.ones_like(tok, dtype=torch.bool)
+                )
+                if pedal_mean_throttle_only:
+                    use = (
+                        use & (pedal_values[greedy_tok] > 0) & (pedal_values[tok] < pedal_values[greedy_tok])
+                    )
+                tok = torch.where(use, tok, greedy_tok)
             elif steer_values is not None and s % 3 == 1:
                 n_st = steer_values.shape[0]
                 steer_logits = logits[:, steer_offset : steer_offset + n_st]
@@ -672,6 +684,7 @@ class ParkformerModel(nn.Module):
             members=[(net.decoder, mem) for net, mem in members or []],
             pedal_values=None if pedal_mean_rows is None else tok.axis_values(0),
             pedal_mean_rows=pedal_mean_rows,
+            pedal_mean_throttle_only=self.config.pedal_mean_throttle_only,
         )
         return tok.decode(ids)
 

@@ -406,6 +406,10 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
     assert decoding_of(both) == "mirror_ensemble=True on perpendicular+parallel"
     coasting = _checkpoint_with(tiny_checkpoint, tmp_path / "coasting", pedal_mean_moving=True)
     assert decoding_of(coasting) == "pedal_mean_moving=True"
+    shrinking = _checkpoint_with(
+        tiny_checkpoint, tmp_path / "shrinking", pedal_mean_moving=True, pedal_mean_throttle_only=True
+    )
+    assert decoding_of(shrinking) == "pedal_mean_moving=True, pedal_mean_throttle_only=True"
     assert decoding_of(guarded) is None and guard_rule_of(mirrored) is None
     # The obstacle brake is a rule too, with or without the pedestrian guard; steer_mean names its variants.
     braked = _checkpoint_with(

@@ -235,6 +235,16 @@ def test_pedal_mean_moving_coasts_where_the_network_splits_between_throttle_and_
     assert (pedal[:8] == values[go]).all()  # a standing car pulls away as before
     mean = 0.6 * values[go] - 0.4
     assert (pedal[8:] == values[(mean - values).abs().argmin()]).all() and (pedal[8:] < 0).all()
+    # Throttle only: that throttle shrinks as before; a brake is never softened (the full brake heavier, 60 %).
+    policy.config.pedal_mean_throttle_only = True
+    torch.testing.assert_close(policy.predict_action_chunk(obs)[..., 0], pedal)
+    bias[go], bias[0] = math.log(0.4), math.log(0.6)
+    with torch.no_grad():
+        model.decoder.head.bias.copy_(bias)
+    assert (policy.predict_action_chunk(obs)[..., 0] == -1.0).all()
+    policy.config.pedal_mean_throttle_only = False
+    softened = policy.predict_action_chunk(obs)[..., 0]
+    assert (softened[8:] > -1.0).all() and (softened[:8] == -1.0).all()
 
 
 def test_pedal_mean_moving_needs_a_decoding_that_leaves_the_pedal_greedy():
@@ -242,6 +252,8 @@ def test_pedal_mean_moving_needs_a_decoding_that_leaves_the_pedal_greedy():
         with pytest.raises(ValueError, match="pedal_mean_moving"):
             tiny_config(pedal_mean_moving=True, decoding=decoding)
     tiny_config(pedal_mean_moving=True, decoding="steer_mean")
+    with pytest.raises(ValueError, match="pedal_mean_throttle_only"):
+        tiny_config(pedal_mean_throttle_only=True)
 
 
 def test_steer_mean_window_must_be_positive():

@@ -628,6 +628,8 @@ def decoding_of(policy_path: str | Path) -> str | None:
         ]
     if cfg.get("pedal_mean_moving"):
         parts.append("pedal_mean_moving=True")
+        if cfg.get("pedal_mean_throttle_only"):
+            parts.append("pedal_mean_throttle_only=True")
     if cfg.get("mirror_ensemble"):
         scenarios = cfg.get("mirror_ensemble_scenarios") or ["perpendicular"]  # the option's default
         parts.append(f"mirror_ensemble=True on {'+'.join(scenarios)}")
