@@ -213,12 +213,14 @@ class ParkformerConfig(PreTrainedConfig):
     distribution instead of its arg-max; a standing car's pedal stays the arg-max, so pulling away is decided as
     before. Where the network hesitates between throttle and brake (the lane end's planter, session 48's traces:
     it throttles 0.9 s before the expert does), the mean is a coast or a light brake, not a throttle. Reads the raw
-    speed from the checkpoint's saved preprocessor."""
+    speed from the checkpoint's saved preprocessor. Measured on the shipped stack at two seeds (docs/benchmark.md
+    "Results (session 54)"): it lowers the street's SR (pooled 26 runs won, 62 lost); off by default."""
     pedal_mean_throttle_only: bool = False
     """``pedal_mean_moving`` only (session 54, exploratory): the mean replaces the arg-max only where the arg-max is
     a throttle and the mean is lower, so a throttle may shrink to a coast or a brake but a brake is never softened.
-    Session 54's first reading of ``pedal_mean_moving`` lost street runs to parked-car hits, where softened brakes
-    are the suspect."""
+    Written to test whether ``pedal_mean_moving``'s lost street runs came from softened brakes; they did not: this
+    variant loses more (pooled 22 won, 67 lost, parked-car hits two- to threefold), so the shrunk throttles are the
+    cost (a car slowed at the same place turns in early, session 54's trace)."""
     mirror_ensemble: bool = False
     """Exploratory, not in the paper (session 44; :mod:`lerobot_parkformer.mirror`): decode every control token
     from the mean of the network's distribution for the observation and for its mirror image (ego y -> -y, the

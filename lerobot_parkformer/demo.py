@@ -9,7 +9,8 @@ two rows, the scripted expert and the checkpoint that ships inside the package
 and scenario (top view with the predicted controls, the BEV with the goal cross-attention and the predicted
 pedestrian trajectories) plus ``table.md`` / ``table.json`` / per-slot plots / the training curve, and prints the
 table. ``--embedded NAME`` picks another embedded checkpoint by name (for example ``parkformer_bev_stack_cpu``,
-the network under the project's test-time rules). ``--expert-only`` drives single expert episodes instead (no policy). No download and no account are needed.
+the network under the project's test-time rules). ``--expert-only`` drives single expert episodes instead (no
+policy). No download and no account are needed.
 """
 
 from __future__ import annotations
