@@ -16,3 +16,8 @@ if [ "${1:-both}" != street ]; then
   failures $E/table_smd2gohml_perpendicular.json.gz $D/table_smtdgohml_perpendicular.json.gz \
       $S/table_smc2gohml_perpendicular.json.gz $D/table_smtcgohml_perpendicular.json.gz
 fi
+# addendum 80: mt-e (seed 1014) against the shipped stack's street row
+if [ "${1:-both}" != lot ] && [ -f $D/table_smtegohml_parallel.json.gz ]; then
+  pair smd2gohl_smtegohml_parallel $E/table_smd2gohl_parallel.json.gz $D/table_smtegohml_parallel.json.gz
+  failures $E/table_smd2gohl_parallel.json.gz $D/table_smtegohml_parallel.json.gz
+fi
