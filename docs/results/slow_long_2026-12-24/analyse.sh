@@ -32,3 +32,10 @@ case "$1" in
     pair smd2gohml_smudgohml_perpendicular $E/table_smd2gohml_perpendicular.json.gz $D/table_smudgohml_perpendicular.json.gz
     pair smc2gohml_smucgohml_perpendicular $S/table_smc2gohml_perpendicular.json.gz $D/table_smucgohml_perpendicular.json.gz ;;
 esac
+# addendum 83 (descriptive): the ensemble eudc against its members, and session 51's edc
+if [ "$1" = eudc ]; then
+  pair smudgohml_eudc_parallel $D/table_smudgohml_parallel.json.gz $D/table_eudc_parallel.json.gz
+  pair smucgohml_eudc_parallel $D/table_smucgohml_parallel.json.gz $D/table_eudc_parallel.json.gz
+  pair edc_eudc_parallel docs/results/deep_ensemble_2026-12-24/table_edc_parallel.json.gz $D/table_eudc_parallel.json.gz
+  failures $D/table_eudc_parallel.json.gz
+fi
