@@ -25,6 +25,11 @@ json.dump(cfg, open(sys.argv[1], "w"), indent=4)
 PY
 }
 
+# The shipped stack's config fields (parkformer_bev_stack_cpu, session 54: smd2gohml's), as copy_with's JSON; sessions
+# 54-56 put each new network under them with `copy_with NEW BASE "$STACK_FIELDS"`.
+STACK_FIELDS='{"decoding": "steer_mean", "pedestrian_guard": "arc_resume", "pedestrian_guard_unstall_steps": 10,
+  "pedestrian_guard_lookahead_m": 2.0, "obstacle_brake": true, "park_hold": true, "mirror_ensemble": true}'
+
 # bench NAME SCENARIO: the full protocol on /tmp/pf_NAME into /tmp/bench_NAME_SCENARIO, one line when done.
 bench() {
   name=$1; scenario=$2; t=$(date +%s)

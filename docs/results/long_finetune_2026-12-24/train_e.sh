@@ -13,8 +13,6 @@ lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json \
   --output_dir=/tmp/pf_mt-e --seed=1014 > /tmp/s55/train_mt-e.log 2>&1
 echo "train mt-e rc=$? $(( $(date +%s) - t )) s $(date -u +%T)"
 source docs/results/hold_box_2026-12-24/common.sh
-stack='{"decoding": "steer_mean", "pedestrian_guard": "arc_resume", "pedestrian_guard_unstall_steps": 10,
-  "pedestrian_guard_lookahead_m": 2.0, "obstacle_brake": true, "park_hold": true, "mirror_ensemble": true}'
 rm -rf /tmp/pf_mte && cp -r /tmp/pf_mt-e/checkpoints/last/pretrained_model /tmp/pf_mte
-copy_with smtegohml mte "$stack"
+copy_with smtegohml mte "$STACK_FIELDS"
 bench smtegohml parallel

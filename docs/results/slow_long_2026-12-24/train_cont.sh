@@ -19,11 +19,9 @@ train() {
 }
 train mu-d mt-d 2013 & train mu-c mt-c 2012 & wait
 source docs/results/hold_box_2026-12-24/common.sh
-stack='{"decoding": "steer_mean", "pedestrian_guard": "arc_resume", "pedestrian_guard_unstall_steps": 10,
-  "pedestrian_guard_lookahead_m": 2.0, "obstacle_brake": true, "park_hold": true, "mirror_ensemble": true}'
 for s in d c; do
   rm -rf /tmp/pf_mu$s && cp -r /tmp/pf_mu-$s/checkpoints/last/pretrained_model /tmp/pf_mu$s
-  copy_with smu${s}gohml mu$s "$stack"
+  copy_with smu${s}gohml mu$s "$STACK_FIELDS"
 done
 bench smudgohml parallel & bench smucgohml parallel & wait
 bench smudgohml perpendicular & bench smucgohml perpendicular & wait
