@@ -37,3 +37,29 @@ bench() {
       --output-dir /tmp/bench_${name}_$scenario --fresh > /tmp/bench_${name}_$scenario.log 2>&1
   echo "bench $name $scenario rc=$? $(( $(date +%s) - t )) s $(date -u +%T)"
 }
+
+# finetune NAME FROM LR DATA STEPS SEED: the shipped stack's fine-tune recipe (configs/parkformer_bev_dagger_cpu.json,
+# hold weight 1, steer-change weight 3, mirror augmentation 0.5; warm-up 200, cosine to zero) from the weights at FROM,
+# peak lr LR, on lerobot_parkformer/DATA, STEPS steps, data-order seed SEED, into /tmp/pf_NAME with its log in
+# /tmp/s57/train_NAME.log (session 57's scripts).
+finetune() {
+  local n=$1 t; t=$(date +%s)
+  rm -rf /tmp/pf_$n && mkdir -p /tmp/s57
+  lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json --policy.path=$2 --policy.optimizer_lr=$3 \
+    --policy.hold_loss_weight=1.0 --policy.steer_change_loss_weight=3.0 --policy.mirror_augment_prob=0.5 \
+    --dataset.repo_id=lerobot_parkformer/$4 --steps=$5 --save_freq=$5 --output_dir=/tmp/pf_$n --seed=$6 \
+    > /tmp/s57/train_$n.log 2>&1
+  echo "train $n rc=$? $(( $(date +%s) - t )) s $(date -u +%T)"
+}
+
+# stack_rows P: the trained pair /tmp/pf_P-d, /tmp/pf_P-c under the shipped stack's fields (rows sPdgohml,
+# sPcgohml), street side by side, then lot side by side, full protocol (session 57's scripts).
+stack_rows() {
+  local s
+  for s in d c; do
+    rm -rf /tmp/pf_$1$s && cp -r /tmp/pf_$1-$s/checkpoints/last/pretrained_model /tmp/pf_$1$s
+    copy_with s$1${s}gohml $1$s "$STACK_FIELDS"
+  done
+  bench s$1dgohml parallel & bench s$1cgohml parallel & wait
+  bench s$1dgohml perpendicular & bench s$1cgohml perpendicular & wait
+}

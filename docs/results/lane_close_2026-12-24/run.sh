@@ -18,21 +18,7 @@ parking-dataset combine --repo-id lerobot_parkformer/parking_s57_lane_close_data
     lerobot_parkformer/parking_sag_expert_lane_om05_bev lerobot_parkformer/parking_sag_dagger_ahead2g_bev \
     lerobot_parkformer/parking_s57_expert_lane_close_om05_bev
 date -u +"train %T"
-train() {
-  n=$1; seed=$2; t=$(date +%s)
-  rm -rf /tmp/pf_$n
-  lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json \
-    --policy.path=lerobot_parkformer/pretrained/parkformer_bev_opening_cpu --policy.optimizer_lr=1e-4 \
-    --policy.hold_loss_weight=1.0 --policy.steer_change_loss_weight=3.0 --policy.mirror_augment_prob=0.5 \
-    --dataset.repo_id=lerobot_parkformer/parking_s57_lane_close_data_bev --steps=1000 --save_freq=1000 \
-    --output_dir=/tmp/pf_$n --seed=$seed > /tmp/s57/train_$n.log 2>&1
-  echo "train $n rc=$? $(( $(date +%s) - t )) s $(date -u +%T)"
-}
-train mx-d 1013 & train mx-c 1012 & wait
-for s in d c; do
-  rm -rf /tmp/pf_mx$s && cp -r /tmp/pf_mx-$s/checkpoints/last/pretrained_model /tmp/pf_mx$s
-  copy_with smx${s}gohml mx$s "$STACK_FIELDS"
-done
-bench smxdgohml parallel & bench smxcgohml parallel & wait
-bench smxdgohml perpendicular & bench smxcgohml perpendicular & wait
+D=parking_s57_lane_close_data_bev; O=lerobot_parkformer/pretrained/parkformer_bev_opening_cpu
+finetune mx-d $O 1e-4 $D 1000 1013 & finetune mx-c $O 1e-4 $D 1000 1012 & wait
+stack_rows mx
 date -u +"done %T"
