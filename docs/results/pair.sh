@@ -44,3 +44,8 @@ for f in sys.argv[1:]:
     print(f"{name:10s} slot 5 parked {sum(slot5)} of {len(slot5)}", dict(sorted(where.items())))
 PY
 }
+# against DIR_A A B SCENARIO: pair A_B_SCENARIO on DIR_A/table_A_SCENARIO.json.gz and $D/table_B_SCENARIO.json.gz (the
+# session folder's own row B against an earlier row A; sessions 56-57).
+against() {
+    pair "$2_$3_$4" "$1/table_$2_$4.json.gz" "$D/table_$3_$4.json.gz"
+}

@@ -10,27 +10,19 @@ S=docs/results/shipped_stack_2026-12-24; U=docs/results/slow_long_2026-12-24
 source docs/results/pair.sh
 case "$1" in
   street)
-    pair smd2gohl_smxdgohml_parallel $E/table_smd2gohl_parallel.json.gz $D/table_smxdgohml_parallel.json.gz
-    pair smc2gohl_smxcgohml_parallel $E/table_smc2gohl_parallel.json.gz $D/table_smxcgohml_parallel.json.gz
-    pair smtdgohml_smxdgohml_parallel $L/table_smtdgohml_parallel.json.gz $D/table_smxdgohml_parallel.json.gz
-    pair smtcgohml_smxcgohml_parallel $L/table_smtcgohml_parallel.json.gz $D/table_smxcgohml_parallel.json.gz
+    against $E smd2gohl smxdgohml parallel; against $E smc2gohl smxcgohml parallel
+    against $L smtdgohml smxdgohml parallel; against $L smtcgohml smxcgohml parallel
     failures $E/table_smd2gohl_parallel.json.gz $D/table_smxdgohml_parallel.json.gz \
       $E/table_smc2gohl_parallel.json.gz $D/table_smxcgohml_parallel.json.gz ;;
   lot)
-    pair smd2gohml_smxdgohml_perpendicular $E/table_smd2gohml_perpendicular.json.gz $D/table_smxdgohml_perpendicular.json.gz
-    pair smc2gohml_smxcgohml_perpendicular $S/table_smc2gohml_perpendicular.json.gz $D/table_smxcgohml_perpendicular.json.gz ;;
+    against $E smd2gohml smxdgohml perpendicular; against $S smc2gohml smxcgohml perpendicular ;;
   stage)
-    pair smtdgohml_smvdgohml_parallel $L/table_smtdgohml_parallel.json.gz $D/table_smvdgohml_parallel.json.gz
-    pair smtcgohml_smvcgohml_parallel $L/table_smtcgohml_parallel.json.gz $D/table_smvcgohml_parallel.json.gz
-    pair smudgohml_smvdgohml_parallel $U/table_smudgohml_parallel.json.gz $D/table_smvdgohml_parallel.json.gz
-    pair smucgohml_smvcgohml_parallel $U/table_smucgohml_parallel.json.gz $D/table_smvcgohml_parallel.json.gz
-    pair smd2gohl_smvdgohml_parallel $E/table_smd2gohl_parallel.json.gz $D/table_smvdgohml_parallel.json.gz
-    pair smc2gohl_smvcgohml_parallel $E/table_smc2gohl_parallel.json.gz $D/table_smvcgohml_parallel.json.gz
+    against $L smtdgohml smvdgohml parallel; against $L smtcgohml smvcgohml parallel
+    against $U smudgohml smvdgohml parallel; against $U smucgohml smvcgohml parallel
+    against $E smd2gohl smvdgohml parallel; against $E smc2gohl smvcgohml parallel
     failures $L/table_smtdgohml_parallel.json.gz $D/table_smvdgohml_parallel.json.gz \
       $L/table_smtcgohml_parallel.json.gz $D/table_smvcgohml_parallel.json.gz ;;
   stage_lot)
-    pair smtdgohml_smvdgohml_perpendicular $L/table_smtdgohml_perpendicular.json.gz $D/table_smvdgohml_perpendicular.json.gz
-    pair smtcgohml_smvcgohml_perpendicular $L/table_smtcgohml_perpendicular.json.gz $D/table_smvcgohml_perpendicular.json.gz
-    pair smd2gohml_smvdgohml_perpendicular $E/table_smd2gohml_perpendicular.json.gz $D/table_smvdgohml_perpendicular.json.gz
-    pair smc2gohml_smvcgohml_perpendicular $S/table_smc2gohml_perpendicular.json.gz $D/table_smvcgohml_perpendicular.json.gz ;;
+    against $L smtdgohml smvdgohml perpendicular; against $L smtcgohml smvcgohml perpendicular
+    against $E smd2gohml smvdgohml perpendicular; against $S smc2gohml smvcgohml perpendicular ;;
 esac
