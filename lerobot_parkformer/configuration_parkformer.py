@@ -197,6 +197,13 @@ class ParkformerConfig(PreTrainedConfig):
     distribution has two peaks, the lock held and the opposite lock the next move needs; their mean is a steer
     that neither asks for, and the car stands there until the timeout (session 45). The window keeps the mean
     inside the arg-max's peak, where the handedness lives (a few of the fine bins near 0)."""
+    steer_mean_lock_snap: float | None = None
+    """``decoding="steer_mean"`` only (session 58, exploratory): where the arg-max steer bin is a full lock and the
+    distribution's mean lies on the same side at least this far from straight (fraction of full lock), the steer
+    token is that lock. The steer bins end at the lock, so a distribution peaked there has its mean inside it: in
+    session 58's traces of slot 5's lane end the arg-max (and the expert) held the lock while the mean gave 0.82-0.97
+    of it, and the car swung wide into the planter. A two-peaked distribution (hold or swing, session 45) has a mean
+    near straight and is left to it. None: off (the plain mean)."""
     steer_mean_when_standing: bool = True
     """``decoding="steer_mean"`` only: False decodes a standing car's steer (|speed| below ``standstill_speed``) by
     its arg-max and only a moving car's by its mean. The two-peaked steer before a shift (above) is a standing
@@ -453,6 +460,16 @@ class ParkformerConfig(PreTrainedConfig):
             raise ValueError(
                 f"steer_mean_window must be > 0 (fraction of full lock), got {self.steer_mean_window}"
             )
+        if self.steer_mean_lock_snap is not None:
+            if self.decoding != "steer_mean":
+                raise ValueError(
+                    f"steer_mean_lock_snap refines decoding='steer_mean', got decoding={self.decoding!r}"
+                )
+            if not 0 < self.steer_mean_lock_snap <= 1:
+                raise ValueError(
+                    "steer_mean_lock_snap must be in (0, 1] (fraction of full lock), "
+                    f"got {self.steer_mean_lock_snap}"
+                )
         if not 1 <= self.n_action_steps <= self.n_future_steps:
             raise ValueError(
                 f"n_action_steps must be in [1, n_future_steps={self.n_future_steps}], got {self.n_action_steps}"

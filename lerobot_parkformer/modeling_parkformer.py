@@ -327,6 +327,7 @@ class ControlDecoder(nn.Module):
         steer_values: Tensor | None = None,
         steer_offset: int = 0,
         steer_window: float | None = None,
+        steer_lock_snap: float | None = None,
         steer_mean_rows: Tensor | None = None,
         members: list[tuple[ControlDecoder, Tensor]] | None = None,
         pedal_values: Tensor | None = None,
@@ -346,7 +347,10 @@ class ControlDecoder(nn.Module):
         of a mirror-symmetric distribution is 0, whatever the bins' tie-break; its arg-max need not be. With
         ``steer_window`` (fraction of full lock) the mean is taken over the bins within that distance of the
         arg-max bin only: the mean of a two-peaked distribution (keep this lock or swing to the other) lies between
-        the peaks, a steer neither choice asks for; the windowed mean stays in the arg-max's peak.
+        the peaks, a steer neither choice asks for; the windowed mean stays in the arg-max's peak. With
+        ``steer_lock_snap`` (fraction of full lock) a row whose arg-max is a full-lock bin (the first or last steer
+        bin) and whose mean lies on that side at least this far takes the lock: the bins end there, so the mean of
+        a distribution peaked at the lock always falls short of it.
         ``steer_mean_rows`` (B,) bool: the rows decoded so; the others' steer is the arg-max (None: every row).
 
         ``pedal_values`` (n_pedal,) float with ``pedal_mean_rows`` (B,) bool, greedy or steer mean only
@@ -434,6 +438,11 @@ class ControlDecoder(nn.Module):
                 probs = torch.softmax(steer_logits, dim=-1)
                 mean = probs @ steer_values  # (B,) expected steer, fraction of full lock
                 tok = (mean[:, None] - steer_values).abs().argmin(dim=-1) + steer_offset
+                if steer_lock_snap is not None:
+                    arg = steer_logits.argmax(dim=-1)  # (B,) the window keeps the arg-max bin
+                    at_lock = (arg == 0) | (arg == n_st - 1)
+                    snap = at_lock & (mean * steer_values[arg] >= steer_lock_snap)
+                    tok = torch.where(snap, arg + steer_offset, tok)
                 if steer_mean_rows is not None:
                     tok = torch.where(steer_mean_rows.to(tok.device), tok, logits.argmax(dim=-1))
             else:
@@ -680,6 +689,7 @@ class ParkformerModel(nn.Module):
             steer_values=tok.axis_values(1) if self.config.decoding == "steer_mean" else None,
             steer_offset=tok.id_range(1)[0],
             steer_window=self.config.steer_mean_window,
+            steer_lock_snap=self.config.steer_mean_lock_snap,
             steer_mean_rows=steer_mean_rows,
             members=[(net.decoder, mem) for net, mem in members or []],
             pedal_values=None if pedal_mean_rows is None else tok.axis_values(0),

@@ -156,6 +156,52 @@ def test_steer_mean_decoding_of_a_symmetric_distribution_steers_straight():
     assert (steer > values[hi - lo - 3 - k]).all()
 
 
+def test_steer_mean_lock_snap_takes_the_lock_only_where_the_arg_max_and_the_mean_are_near_it():
+    """A head peaked at full left lock with its tail inside: the mean falls short of the lock, the snap takes it;
+    a mean farther from the lock than the threshold, or an arg-max short of the lock, keeps the plain mean."""
+    policy = _policy().eval()
+    model, tok = policy.model, policy.model.tokenizer
+    lo, hi = tok.id_range(1)
+    values = tok.axis_values(1)
+    n = hi - lo
+    obs = observation(synthetic_batch(2))
+
+    def steer_with(bias_by_bin: dict[int, float], snap: float | None) -> torch.Tensor:
+        bias = torch.zeros(tok.vocab_size)
+        for k, v in bias_by_bin.items():
+            bias[lo + k] = v
+        with torch.no_grad():
+            model.decoder.head.weight.zero_()
+            model.decoder.head.bias.copy_(bias)
+        policy.config.decoding = "steer_mean"
+        policy.config.steer_mean_lock_snap = snap
+        return policy.predict_action_chunk(obs)[..., 1]
+
+    peaked = {n - 1: 8.0, n - 2: 7.5, n - 3: 7.0}  # the lock, then the two bins inside it
+    plain = steer_with(peaked, None)
+    assert (plain < 1.0).all() and (plain > values[n - 4]).all()  # the mean: inside the lock
+    assert (steer_with(peaked, 0.8) == 1.0).all()
+    assert torch.equal(steer_with(peaked, 1.0), plain)  # the mean is short of 1.0: no snap
+    # Mirrored: the right lock.
+    assert (steer_with({0: 8.0, 1: 7.5, 2: 7.0}, 0.8) == -1.0).all()
+    # The lock is the arg-max, but half the mass sits far on the other side: the mean is near straight, kept.
+    two_peaked = {n - 1: 8.0, 0: 7.9}
+    mean = steer_with(two_peaked, None)
+    assert mean.abs().max() < 0.2
+    assert torch.equal(steer_with(two_peaked, 0.8), mean)
+    # The arg-max short of the lock (the second bin in): the plain mean, whatever the snap.
+    inside = {n - 2: 8.0, n - 1: 7.5, n - 3: 7.5}
+    assert torch.equal(steer_with(inside, 0.5), steer_with(inside, None))
+
+
+def test_steer_mean_lock_snap_needs_steer_mean_and_a_fraction_of_lock():
+    with pytest.raises(ValueError, match="steer_mean_lock_snap refines decoding='steer_mean'"):
+        tiny_config(steer_mean_lock_snap=0.8)
+    for bad in (0.0, 1.5):
+        with pytest.raises(ValueError, match=r"steer_mean_lock_snap must be in \(0, 1\]"):
+            tiny_config(decoding="steer_mean", steer_mean_lock_snap=bad)
+
+
 def _greedy_mean_and_split(policy, obs, option):
     """The greedy and the steer_mean chunks of ``obs``, then the chunk with the steer_mean ``option`` set False,
     which reads a raw state entry: refused without the state statistics, with an error naming the option."""

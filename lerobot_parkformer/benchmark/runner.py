@@ -550,6 +550,7 @@ OBSTACLE_SLOW_OPTIONS = ("obstacle_slow_lookahead_m", "obstacle_slow_margin_m", 
 none)."""
 STEER_MEAN_OPTIONS = {
     "steer_mean_window": None,
+    "steer_mean_lock_snap": None,
     "steer_mean_when_standing": True,
     "steer_mean_in_forward": True,
 }
