@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Session 58: addendum 86 (`steer_mean_lock_snap` 0.8) on four folders against the same folders without it:
+# `analyse.sh street`, `analyse.sh lot`. Output in analyse.out.
+cd /work/main && source .venv/bin/activate
+D=docs/results/lock_snap_2026-12-25; E=docs/results/expert_limit_2026-12-24; S=docs/results/shipped_stack_2026-12-24
+V=docs/results/lane_close_2026-12-24
+source docs/results/pair.sh
+case "$1" in
+  street)
+    against $E smd2gohl smd2gohmlk parallel; against $E smc2gohl smc2gohmlk parallel
+    against $V smvdgohml smvdgohmlk parallel; against $V smvcgohml smvcgohmlk parallel
+    against $E smd2gohl smvdgohmlk parallel; against $E smc2gohl smvcgohmlk parallel
+    failures $E/table_smd2gohl_parallel.json.gz $D/table_smd2gohmlk_parallel.json.gz \
+      $E/table_smc2gohl_parallel.json.gz $D/table_smc2gohmlk_parallel.json.gz \
+      $V/table_smvdgohml_parallel.json.gz $D/table_smvdgohmlk_parallel.json.gz \
+      $V/table_smvcgohml_parallel.json.gz $D/table_smvcgohmlk_parallel.json.gz ;;
+  lot)
+    against $E smd2gohml smd2gohmlk perpendicular; against $S smc2gohml smc2gohmlk perpendicular
+    against $V smvdgohml smvdgohmlk perpendicular; against $V smvcgohml smvcgohmlk perpendicular ;;
+esac
