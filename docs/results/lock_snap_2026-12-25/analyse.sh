@@ -15,6 +15,6 @@ case "$1" in
       $V/table_smvdgohml_parallel.json.gz $D/table_smvdgohmlk_parallel.json.gz \
       $V/table_smvcgohml_parallel.json.gz $D/table_smvcgohmlk_parallel.json.gz ;;
   lot)
-    against $E smd2gohml smd2gohmlk perpendicular; against $S smc2gohml smc2gohmlk perpendicular
-    against $V smvdgohml smvdgohmlk perpendicular; against $V smvcgohml smvcgohmlk perpendicular ;;
+    # only the shipped pair's lot was run (addendum 86's deviation)
+    against $E smd2gohml smd2gohmlk perpendicular; against $S smc2gohml smc2gohmlk perpendicular ;;
 esac
