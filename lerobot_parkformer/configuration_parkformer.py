@@ -203,7 +203,8 @@ class ParkformerConfig(PreTrainedConfig):
     token is that lock. The steer bins end at the lock, so a distribution peaked there has its mean inside it: in
     session 58's traces of slot 5's lane end the arg-max (and the expert) held the lock while the mean gave 0.82-0.97
     of it, and the car swung wide into the planter. A two-peaked distribution (hold or swing, session 45) has a mean
-    near straight and is left to it. None: off (the plain mean)."""
+    near straight and is left to it. None: off (the plain mean). Measured at 0.8 (session 58, docs/benchmark.md):
+    fewer street parks (31 runs won, 52 lost over four networks) and a lot OE outside the bar; it stays off."""
     steer_mean_when_standing: bool = True
     """``decoding="steer_mean"`` only: False decodes a standing car's steer (|speed| below ``standstill_speed``) by
     its arg-max and only a moving car's by its mean. The two-peaked steer before a shift (above) is a standing
