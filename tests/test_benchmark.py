@@ -579,3 +579,19 @@ def test_lerobot_env_config_defaults_to_the_recorded_bev_grid() -> None:
 
     cfg = ParkingEnvConfig(bev=True)
     assert cfg.features["bev"].shape[-2:] == BEV_GT_SPEC.shape
+
+
+def test_training_budget_names_the_run_and_the_network_a_fine_tune_continued(tmp_path: Path) -> None:
+    from lerobot_parkformer.benchmark.runner import training_budget_of
+
+    def checkpoint(folder: Path, **policy: Any) -> Path:
+        folder.mkdir(parents=True)
+        cfg = {"steps": 3000, "batch_size": 64, "dataset": {"repo_id": "u/data"}, "policy": policy}
+        (folder / "train_config.json").write_text(json.dumps(cfg))
+        return folder
+
+    scratch = checkpoint(tmp_path / "a" / "checkpoints" / "001500" / "pretrained_model")
+    assert training_budget_of(scratch) == "1500 steps x batch 64 on u/data"  # the step folder, not --steps
+    stage = checkpoint(tmp_path / "b" / "last", pretrained_path=str(scratch))
+    assert training_budget_of(stage) == f"3000 steps x batch 64 on u/data; fine-tuned from {scratch}"
+    assert training_budget_of(tmp_path / "none") is None

@@ -524,7 +524,9 @@ def _overlay_true_future(img: np.ndarray, fut: np.ndarray, extent) -> np.ndarray
 
 
 def training_budget_of(policy_path: str | Path) -> str | None:
-    """'<steps> steps x batch <b>' from a checkpoint's train_config.json (the dataset's repo id appended)."""
+    """'<steps> steps x batch <b>' from a checkpoint's train_config.json (the dataset's repo id appended), and
+    '; fine-tuned from <path>' where that run started from other weights (``policy.pretrained_path``): the steps are
+    the last run's only, so a fine-tune's row names the network it continued rather than pass for a short run."""
     tc = Path(policy_path) / "train_config.json"
     if not tc.exists():
         return None
@@ -532,7 +534,12 @@ def training_budget_of(policy_path: str | Path) -> str | None:
     step_dir = Path(policy_path).parent.name
     steps = int(step_dir) if step_dir.isdigit() else cfg.get("steps")
     ds = (cfg.get("dataset") or {}).get("repo_id")
-    return f"{steps} steps x batch {cfg.get('batch_size')}" + (f" on {ds}" if ds else "")
+    parent = (cfg.get("policy") or {}).get("pretrained_path")
+    return (
+        f"{steps} steps x batch {cfg.get('batch_size')}"
+        + (f" on {ds}" if ds else "")
+        + (f"; fine-tuned from {parent}" if parent else "")
+    )
 
 
 TEST_TIME_RULE_OPTIONS = (
