@@ -56,6 +56,13 @@ class ParkformerConfig(PreTrainedConfig):
     """T + 1: control steps predicted per call (E2E Parking: 4). The batch's ``action`` is (B, n_future_steps, 3)."""
     n_action_steps: int = 1
     """Steps executed from one prediction before predicting again (1 = execute the first step, as E2E Parking)."""
+    steer_lead_steps: int = 0
+    """Exploratory, not in the paper (session 58), test time only: each executed step takes its steer from the
+    decoded step this many steps later (pedal and gear stay the step's own). Session 58's traces of slot 5's lane
+    end had the network swing from one lock to the other 0.2 s after the expert while its predicted chunk already
+    turned: the step three ahead steered -0.01 where the executed one steered -0.75. Decodes ``steer_lead_steps``
+    more steps per call; needs ``n_action_steps + steer_lead_steps <= n_future_steps``. The pedestrian guard's
+    resume decodes its pull-away as without it. 0: off."""
 
     normalization_mapping: dict[str, NormalizationMode] = field(
         default_factory=lambda: {
@@ -471,6 +478,12 @@ class ParkformerConfig(PreTrainedConfig):
                     "steer_mean_lock_snap must be in (0, 1] (fraction of full lock), "
                     f"got {self.steer_mean_lock_snap}"
                 )
+        if self.steer_lead_steps < 0 or self.n_action_steps + self.steer_lead_steps > self.n_future_steps:
+            raise ValueError(
+                "steer_lead_steps must be >= 0 with n_action_steps + steer_lead_steps <= "
+                f"n_future_steps={self.n_future_steps}, got {self.steer_lead_steps} "
+                f"(n_action_steps={self.n_action_steps})"
+            )
         if not 1 <= self.n_action_steps <= self.n_future_steps:
             raise ValueError(
                 f"n_action_steps must be in [1, n_future_steps={self.n_future_steps}], got {self.n_action_steps}"

@@ -996,9 +996,10 @@ class ParkformerPolicy(PreTrainedPolicy):
         if not self._action_queue:
             self._check_batch(batch)
             memory, mirror_rows, members = self._action_memory(batch)
+            n_act, lead = self.config.n_action_steps, self.config.steer_lead_steps
             actions = self.model.generate(
                 memory,
-                self.config.n_action_steps,
+                n_act + lead,
                 kwargs.get("generator"),
                 self._sample_first(batch),
                 mirror_rows=mirror_rows,
@@ -1006,6 +1007,10 @@ class ParkformerPolicy(PreTrainedPolicy):
                 members=members,
                 pedal_mean_rows=self._pedal_mean_rows(batch),
             )
+            if lead:
+                # (B, n_act, 3): each step's pedal and gear, the steer of the step ``lead`` later.
+                steer = actions[:, lead : lead + n_act, 1:2]
+                actions = torch.cat([actions[:, :n_act, :1], steer, actions[:, :n_act, 2:]], dim=-1)
             self._action_queue.extend(actions.transpose(0, 1))
         action = self._action_queue.popleft()
         if self.config.pedestrian_guard != "none":

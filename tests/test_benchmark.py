@@ -410,6 +410,8 @@ def test_rows_with_a_guard_rule_a_hand_made_input_or_another_decoding_are_labell
         tiny_checkpoint, tmp_path / "shrinking", pedal_mean_moving=True, pedal_mean_throttle_only=True
     )
     assert decoding_of(shrinking) == "pedal_mean_moving=True, pedal_mean_throttle_only=True"
+    leading = _checkpoint_with(tiny_checkpoint, tmp_path / "leading", steer_lead_steps=1)
+    assert decoding_of(leading) == "steer_lead_steps=1"
     assert decoding_of(guarded) is None and guard_rule_of(mirrored) is None
     # The obstacle brake is a rule too, with or without the pedestrian guard; steer_mean names its variants.
     braked = _checkpoint_with(

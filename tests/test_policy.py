@@ -202,6 +202,26 @@ def test_steer_mean_lock_snap_needs_steer_mean_and_a_fraction_of_lock():
             tiny_config(decoding="steer_mean", steer_mean_lock_snap=bad)
 
 
+def test_steer_lead_steps_executes_a_later_steps_steer_with_the_steps_own_pedal_and_gear():
+    policy = _policy().eval()
+    obs = observation(synthetic_batch(8, seed=5))
+    chunk = policy.predict_action_chunk(obs)  # (8, n_future_steps, 3), greedy
+    assert (chunk[:, 0, 1] != chunk[:, 2, 1]).any()  # an untrained net: the steer moves along the chunk
+    policy.config.steer_lead_steps = 2
+    policy.reset()
+    action = policy.select_action(obs)
+    torch.testing.assert_close(action[:, 0], chunk[:, 0, 0])
+    torch.testing.assert_close(action[:, 1], chunk[:, 2, 1])
+    torch.testing.assert_close(action[:, 2], chunk[:, 0, 2])
+
+
+def test_steer_lead_steps_must_fit_the_predicted_chunk():
+    tiny_config(steer_lead_steps=3)  # 1 + 3 = n_future_steps
+    for bad in (-1, 4):
+        with pytest.raises(ValueError, match="steer_lead_steps must be >= 0"):
+            tiny_config(steer_lead_steps=bad)
+
+
 def _greedy_mean_and_split(policy, obs, option):
     """The greedy and the steer_mean chunks of ``obs``, then the chunk with the steer_mean ``option`` set False,
     which reads a raw state entry: refused without the state statistics, with an error naming the option."""

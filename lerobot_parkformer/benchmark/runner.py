@@ -638,6 +638,8 @@ def decoding_of(policy_path: str | Path) -> str | None:
         parts.append("pedal_mean_moving=True")
         if cfg.get("pedal_mean_throttle_only"):
             parts.append("pedal_mean_throttle_only=True")
+    if cfg.get("steer_lead_steps"):
+        parts.append(f"steer_lead_steps={cfg['steer_lead_steps']}")
     if cfg.get("mirror_ensemble"):
         scenarios = cfg.get("mirror_ensemble_scenarios") or ["perpendicular"]  # the option's default
         parts.append(f"mirror_ensemble=True on {'+'.join(scenarios)}")
