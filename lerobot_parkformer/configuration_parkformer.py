@@ -62,7 +62,8 @@ class ParkformerConfig(PreTrainedConfig):
     end had the network swing from one lock to the other 0.2 s after the expert while its predicted chunk already
     turned: the step three ahead steered -0.01 where the executed one steered -0.75. Decodes ``steer_lead_steps``
     more steps per call; needs ``n_action_steps + steer_lead_steps <= n_future_steps``. The pedestrian guard's
-    resume decodes its pull-away as without it. 0: off."""
+    resume decodes its pull-away as without it. 0: off. Measured (session 58, docs/benchmark.md): 1 and 2 steps on
+    the shipped stack's street park no more (pooled 17 runs won, 21 lost; 22 / 36) and less squarely; it stays off."""
 
     normalization_mapping: dict[str, NormalizationMode] = field(
         default_factory=lambda: {
