@@ -55,17 +55,10 @@ def _log_steer() -> list[tuple[float, float, float, float]]:
 
 def probe(checkpoint: Path, scenario: str, index: int, from_s: float, to_s: float) -> None:
     """Drive run ``index`` and print the steps between ``from_s`` and ``to_s`` seconds, then the termination."""
-    from labelled_rollouts import labelled_runs
+    from trace_run import drive_run
 
-    from lerobot_parkformer.benchmark.protocol import make_runs
-    from lerobot_parkformer.benchmark.runner import env_config_for
-
-    n_runs = len(make_runs(scenario))
-    if not 0 <= index < n_runs:
-        raise SystemExit(f"--run must be in 0..{n_runs - 1} for {scenario}, got {index}")
-    fps = env_config_for(checkpoint, scenario).fps
     log = _log_steer()
-    lr = next(labelled_runs(checkpoint, scenario, every=n_runs, offset=index))
+    lr, fps = drive_run(checkpoint, scenario, index)
     run = lr.run
     print(f"run {index}: slot {run.target_slot}, start pose {run.start_pose_index} {run.start_pose}")
     for step in range(len(lr.action)):
@@ -82,10 +75,10 @@ def probe(checkpoint: Path, scenario: str, index: int, from_s: float, to_s: floa
 
 
 def main() -> None:
+    from trace_run import add_run_arguments
+
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("checkpoint", type=Path)
-    p.add_argument("--scenario", choices=("perpendicular", "parallel"), default="parallel")
-    p.add_argument("--run", type=int, required=True, help="index into the protocol's run list")
+    add_run_arguments(p)
     p.add_argument("--from-s", type=float, default=0.0, help="first printed time, s")
     p.add_argument("--to-s", type=float, default=30.0, help="last printed time, s")
     args = p.parse_args()

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -63,9 +64,9 @@ def _log_rules() -> list[tuple[np.ndarray | None, list[str]]]:
     return log
 
 
-def trace(checkpoint: Path, scenario: str, index: int, every: int, rules: bool = False) -> None:
-    """Drive run ``index`` and print every ``every``-th step, then the termination (with ``rules``, the rules that
-    changed each printed control)."""
+def drive_run(checkpoint: Path, scenario: str, index: int) -> tuple[Any, float]:
+    """Protocol run ``index`` of ``scenario`` driven by ``checkpoint`` alone, the expert labelling every step
+    (``labelled_rollouts.labelled_runs``): (its ``LabelledRun``, the env's fps). A bad index exits with the range."""
     from labelled_rollouts import labelled_runs
 
     from lerobot_parkformer.benchmark.protocol import make_runs
@@ -75,8 +76,21 @@ def trace(checkpoint: Path, scenario: str, index: int, every: int, rules: bool =
     if not 0 <= index < n_runs:
         raise SystemExit(f"--run must be in 0..{n_runs - 1} for {scenario}, got {index}")
     fps = env_config_for(checkpoint, scenario).fps
+    return next(labelled_runs(checkpoint, scenario, every=n_runs, offset=index)), fps
+
+
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    """The one-run selection ``drive_run`` reads: ``checkpoint``, ``--scenario`` and ``--run``."""
+    parser.add_argument("checkpoint", type=Path)
+    parser.add_argument("--scenario", choices=("perpendicular", "parallel"), default="parallel")
+    parser.add_argument("--run", type=int, required=True, help="index into the protocol's run list")
+
+
+def trace(checkpoint: Path, scenario: str, index: int, every: int, rules: bool = False) -> None:
+    """Drive run ``index`` and print every ``every``-th step, then the termination (with ``rules``, the rules that
+    changed each printed control)."""
     log = _log_rules() if rules else None
-    lr = next(labelled_runs(checkpoint, scenario, every=n_runs, offset=index))
+    lr, fps = drive_run(checkpoint, scenario, index)
     run = lr.run
     print(
         f"run {index}: slot {run.target_slot}, start pose {run.start_pose_index} {run.start_pose}, "
@@ -102,9 +116,7 @@ def _rules_text(log: list[tuple[np.ndarray | None, list[str]]] | None, step: int
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("checkpoint", type=Path)
-    p.add_argument("--scenario", choices=("perpendicular", "parallel"), default="parallel")
-    p.add_argument("--run", type=int, required=True, help="index into the protocol's run list")
+    add_run_arguments(p)
     p.add_argument("--every", type=int, default=5, help="print every n-th step (5 = 0.5 s)")
     p.add_argument("--rules", action="store_true", help="name the test-time rules that changed each control")
     args = p.parse_args()
