@@ -164,6 +164,28 @@ def test_combine_concatenates_frames_and_episode_records(two_datasets, tmp_path:
     assert "DAgger" in (out / "README.md").read_text()
 
 
+def test_combine_repeats_a_source_named_twice(two_datasets, tmp_path: Path) -> None:
+    """A source listed k times is written k times (its episodes drawn k times as often by the shuffled sampler)."""
+    a, b = two_datasets
+    out = combine_datasets(
+        [("test/expert", a), ("test/dagger", b), ("test/dagger", b)], "test/weighted", tmp_path / "weighted"
+    )
+    assert validate_dataset(out).ok
+    ds, src_a, src_b = (
+        LeRobotDataset(r, root=p) for r, p in (("test/weighted", out), ("test/expert", a), ("test/dagger", b))
+    )
+    assert ds.meta.total_episodes == 6 and len(ds) == len(src_a) + 2 * len(src_b)
+    for copy in range(2):
+        for i in range(len(src_b)):
+            got = ds[len(src_a) + copy * len(src_b) + i]
+            assert np.array_equal(got[ACTION].numpy(), src_b[i][ACTION].numpy())
+            assert got["episode_index"].item() == 2 + 2 * copy + src_b[i]["episode_index"].item()
+    eps = json.loads((out / "meta" / "parking_episodes.json").read_text())["episodes"]
+    assert [e["source"] for e in eps] == ["test/expert"] * 2 + ["test/dagger"] * 4
+    info = json.loads((out / "meta" / "parking_dataset.json").read_text())
+    assert [c["repo_id"] for c in info["combined_from"]] == ["test/expert", "test/dagger", "test/dagger"]
+
+
 def test_combine_refuses_bad_sources(two_datasets, tmp_path: Path, capsys) -> None:
     a, b = two_datasets
     with pytest.raises(CombineError, match="at least two"):
