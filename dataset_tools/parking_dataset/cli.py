@@ -302,7 +302,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--sources",
         nargs="+",
         required=True,
-        help="source datasets in episode order: repo ids in LeRobot's cache or dataset folders",
+        help="source datasets in episode order: repo ids in LeRobot's cache or dataset folders; a source named k "
+        "times is written k times (its frames sampled k times as often in training)",
     )
     comb.add_argument("--overwrite", action="store_true", help="replace an existing output dataset")
 
