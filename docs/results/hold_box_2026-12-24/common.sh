@@ -41,14 +41,14 @@ bench() {
 # finetune NAME FROM LR DATA STEPS SEED: the shipped stack's fine-tune recipe (configs/parkformer_bev_dagger_cpu.json,
 # hold weight 1, steer-change weight 3, mirror augmentation 0.5; warm-up 200, cosine to zero) from the weights at FROM,
 # peak lr LR, on lerobot_parkformer/DATA, STEPS steps, data-order seed SEED, into /tmp/pf_NAME with its log in
-# /tmp/s57/train_NAME.log (session 57's scripts).
+# /tmp/s57/train_NAME.log (session 57's scripts). Arguments after SEED go to lerobot-train as they are (session 59).
 finetune() {
   local n=$1 t; t=$(date +%s)
   rm -rf /tmp/pf_$n && mkdir -p /tmp/s57
   lerobot-train --config_path=configs/parkformer_bev_dagger_cpu.json --policy.path=$2 --policy.optimizer_lr=$3 \
     --policy.hold_loss_weight=1.0 --policy.steer_change_loss_weight=3.0 --policy.mirror_augment_prob=0.5 \
     --dataset.repo_id=lerobot_parkformer/$4 --steps=$5 --save_freq=$5 --output_dir=/tmp/pf_$n --seed=$6 \
-    > /tmp/s57/train_$n.log 2>&1
+    "${@:7}" > /tmp/s57/train_$n.log 2>&1
   echo "train $n rc=$? $(( $(date +%s) - t )) s $(date -u +%T)"
 }
 
