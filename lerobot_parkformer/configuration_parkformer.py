@@ -423,6 +423,14 @@ class ParkformerConfig(PreTrainedConfig):
     """Length (s from the episode's first frame) of the window ``start_loss_weight`` applies to."""
     yield_radius_m: float = 6.0
     """Pedestrian distance (m, ego centre to pedestrian centre) below which a full brake counts as yielding."""
+    steer_only_from_episode: int | None = None
+    """Training only (session 59, exploratory, None = off): the frames of episodes at or after this index (the
+    batch's ``episode_index``) train their steer tokens only; their pedal, gear and EOS tokens carry no control
+    loss. For a DAgger round appended last to a combined dataset (``parking-dataset combine`` keeps the sources'
+    episode order, so the round starts at the sum of the earlier sources' episodes): the round's expert steer at
+    the states the policy visits, without its pedal labels, which brake a moving car where the policy is off the
+    expert's plan and taught sessions 24 and 49's rounds to stall (``docs/benchmark.md``). The decoder still reads
+    the round's pedal and gear labels as its teacher-forced inputs."""
     ped_loss_weight: float = 1.0
     """Weight of the pedestrian trajectory loss (needs observation.pedestrians_future in the batch)."""
     depth_loss_weight: float = 0.0
@@ -535,6 +543,12 @@ class ParkformerConfig(PreTrainedConfig):
                 raise ValueError(
                     f"ego_state_noise_std must be finite and >= 0, got {self.ego_state_noise_std}"
                 )
+        if self.steer_only_from_episode is not None and (
+            isinstance(self.steer_only_from_episode, bool) or self.steer_only_from_episode < 0
+        ):
+            raise ValueError(
+                f"steer_only_from_episode must be an episode index >= 0 or None, got {self.steer_only_from_episode}"
+            )
         if self.start_loss_seconds <= 0:
             raise ValueError(f"start_loss_seconds must be > 0, got {self.start_loss_seconds}")
         if self.standstill_speed <= 0:

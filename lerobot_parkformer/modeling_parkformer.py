@@ -1476,6 +1476,28 @@ class ParkformerPolicy(PreTrainedPolicy):
             weight = torch.where(start, weight * cfg.start_loss_weight, weight)
         return weight
 
+    def _steer_only_mask(self, batch: dict[str, Tensor], weight: Tensor) -> Tensor:
+        """(B, L) {0, 1} mask of the control-token losses for ``steer_only_from_episode``: 1 everywhere for the
+        rows of earlier episodes; on the rows of that episode or later, 1 at the steer targets only (target position
+        p is a steer token where p % 3 == 1; the last position is EOS).
+
+        weight: (B, L) the per-token weights it multiplies (for its shape, device and dtype).
+        """
+        if "episode_index" not in batch:
+            raise KeyError(
+                "steer_only_from_episode needs the batch's 'episode_index' (LeRobotDataset items carry it) to find "
+                "the steer-only episodes"
+            )
+        episode = torch.as_tensor(batch["episode_index"], device=weight.device).reshape(-1)  # (B,)
+        if episode.shape[0] != weight.shape[0]:
+            raise ValueError(
+                f"'episode_index' has {episode.shape[0]} entries for a batch of {weight.shape[0]} samples"
+            )
+        positions = torch.arange(weight.shape[1], device=weight.device)
+        steer = (positions % 3 == 1) & (positions < weight.shape[1] - 1)  # (L,)
+        late = episode >= self.config.steer_only_from_episode  # (B,)
+        return torch.where(late[:, None], steer[None, :].to(weight.dtype), torch.ones_like(weight))
+
     def forward(self, batch: dict[str, Tensor]) -> tuple[Tensor, dict[str, float]]:
         """Training loss: control CE + weighted pedestrian / depth / BEV-segmentation losses."""
         cfg = self.config
@@ -1500,6 +1522,8 @@ class ParkformerPolicy(PreTrainedPolicy):
         keep = target != tok.pad_id
         sample_weight = self._sample_weights(batch, actions)  # (B,)
         weight = keep.float() * sample_weight[:, None]
+        if cfg.steer_only_from_episode is not None:
+            weight = weight * self._steer_only_mask(batch, weight)
         ctrl = (per_token * weight).sum() / weight.sum().clamp_min(1e-6)
         loss = ctrl
         info: dict[str, float] = {"ctrl_loss": ctrl.item()}

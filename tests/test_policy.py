@@ -726,6 +726,37 @@ def test_start_loss_weight_reweights_the_first_second_of_an_episode():
     torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
 
 
+def test_steer_only_from_episode_trains_only_the_steer_tokens_of_late_episodes():
+    torch.manual_seed(0)
+    policy = _policy()
+    policy.eval()
+    batch = synthetic_batch(3)
+    memory, _ = policy.model.encode(batch, with_future=True)
+    tokens = policy.model.tokenizer.encode(batch[ACTION], batch[f"{ACTION}_is_pad"])
+    logits = policy.model.decoder(tokens[:, :-1], memory)
+    per_token = torch.nn.functional.cross_entropy(logits.transpose(1, 2), tokens[:, 1:], reduction="none")
+    n_pos = per_token.shape[1]
+    steer = [p for p in range(n_pos - 1) if p % 3 == 1]
+    assert len(steer) == policy.config.n_future_steps
+    policy.config.steer_only_from_episode = 5
+    # Without the episode indices the late episodes cannot be told: a clear error, not a silent no-op.
+    with pytest.raises(KeyError, match="steer_only_from_episode needs the batch's 'episode_index'"):
+        policy.forward(batch)
+    # Sample 1 is from episode 5 (steer tokens only), samples 0 and 2 from episodes 4 and 0 (every token).
+    batch["episode_index"] = torch.tensor([4, 5, 0])
+    _, info = policy.forward(batch)
+    expected = (per_token[0].sum() + per_token[1, steer].sum() + per_token[2].sum()) / (
+        2 * n_pos + len(steer)
+    )
+    torch.testing.assert_close(info["ctrl_loss"], expected.item(), rtol=1e-5, atol=1e-5)
+    # Every sample late: the loss is the mean of the steer tokens' losses.
+    policy.config.steer_only_from_episode = 0
+    _, info = policy.forward(batch)
+    torch.testing.assert_close(info["ctrl_loss"], per_token[:, steer].mean().item(), rtol=1e-5, atol=1e-5)
+    with pytest.raises(ValueError, match="steer_only_from_episode"):
+        ParkformerConfig(steer_only_from_episode=-1)
+
+
 def test_a_target_concat_policy_warm_starts_from_a_cross_attention_checkpoint():
     cross = _policy()
     concat = _policy(goal_fusion="concat")
