@@ -6,31 +6,6 @@ cd /work/main && source .venv/bin/activate
 D=docs/results/lane_weight_2026-12-25; E=docs/results/expert_limit_2026-12-24; V=docs/results/lane_close_2026-12-24
 T=docs/results/long_finetune_2026-12-24
 source docs/results/pair.sh
-# pooled A B: the sign test over two paired JSONs' won / lost counts.
-pooled() {
-  python - "$D/paired_$1.json" "$D/paired_$2.json" <<'PY'
-import json, math, sys
-w = l = 0
-for f in sys.argv[1:]:
-    p = json.load(open(f)); w += p["b_parks_a_not"]; l += p["a_parks_b_not"]
-n, k = w + l, min(w, l)
-p = min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
-print(f"pooled {sys.argv[1].split('paired_')[1][:-5]} + {sys.argv[2].split('paired_')[1][:-5]}: won {w} lost {l} sign p {p:.2g}")
-PY
-}
-# starts5 TABLE...: slot 5 parked from its starts 3-5 (of 24) and 0-5 (of 48); slots 1 and 3 parked (of 256).
-starts5() {
-  python - "$@" <<'PY'
-import gzip, json, sys
-for f in sys.argv[1:]:
-    t = json.load(gzip.open(f) if f.endswith(".gz") else open(f))
-    name, row = next(iter(next(iter(t["scenarios"].values()))["rows"].items()))
-    r = row["runs"]
-    s5 = lambda ks: sum(x["success"] for x in r if x["target_slot"] == 5 and x["start_pose_index"] in ks)
-    s13 = sum(x["success"] for x in r if x["target_slot"] in (1, 3))
-    print(f"{name:10s} slot 5 starts 3-5 {s5((3, 4, 5))}/24, starts 0-5 {s5(range(6))}/48; slots 1+3 {s13}/256")
-PY
-}
 case "$1" in
   copy)
     for r in smydgohml smycgohml; do for s in parallel perpendicular; do
