@@ -75,3 +75,14 @@ for f in sys.argv[1:]:
     print(f"{name:10s} slot 5 starts 3-5 {s5((3, 4, 5))}/24, starts 0-5 {s5(range(6))}/48; slots 1+3 {s13}/256")
 PY
 }
+# copy_rows "ROWS" "RUNS": each row's benchmark table (/tmp/bench_ROW_SCENARIO, both scenarios where measured) into
+# $D as table_ROW_SCENARIO.md and .json.gz, and the `step:` lines of each training log /tmp/s57/train_RUN.log into
+# $D/train_RUN.log (sessions 59-60).
+copy_rows() {
+  local r s n
+  for r in $1; do for s in parallel perpendicular; do
+    [ -f /tmp/bench_${r}_$s/table.json ] || continue
+    cp /tmp/bench_${r}_$s/table.md $D/table_${r}_$s.md; gzip -nc /tmp/bench_${r}_$s/table.json > $D/table_${r}_$s.json.gz
+  done; done
+  for n in $2; do grep -ao "step:.*" /tmp/s57/train_$n.log > $D/train_$n.log; done
+}

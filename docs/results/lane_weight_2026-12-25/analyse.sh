@@ -7,12 +7,7 @@ D=docs/results/lane_weight_2026-12-25; E=docs/results/expert_limit_2026-12-24; V
 T=docs/results/long_finetune_2026-12-24
 source docs/results/pair.sh
 case "$1" in
-  copy)
-    for r in smydgohml smycgohml; do for s in parallel perpendicular; do
-      [ -f /tmp/bench_${r}_$s/table.json ] || continue
-      cp /tmp/bench_${r}_$s/table.md $D/table_${r}_$s.md; gzip -nc /tmp/bench_${r}_$s/table.json > $D/table_${r}_$s.json.gz
-    done; done
-    for n in my-d my-c; do grep -ao "step:.*" /tmp/s57/train_$n.log > $D/train_$n.log; done ;;
+  copy) copy_rows "smydgohml smycgohml" "my-d my-c" ;;
   street)
     against $V smvdgohml smydgohml parallel; against $V smvcgohml smycgohml parallel
     pooled smvdgohml_smydgohml_parallel smvcgohml_smycgohml_parallel

@@ -7,12 +7,7 @@ D=docs/results/round_steer_2026-12-25; E=docs/results/expert_limit_2026-12-24; V
 T=docs/results/long_finetune_2026-12-24
 source docs/results/pair.sh
 case "$1" in
-  copy)
-    for r in sm6dgohml sm6egohml; do for s in parallel perpendicular; do
-      [ -f /tmp/bench_${r}_$s/table.json ] || continue
-      cp /tmp/bench_${r}_$s/table.md $D/table_${r}_$s.md; gzip -nc /tmp/bench_${r}_$s/table.json > $D/table_${r}_$s.json.gz
-    done; done
-    for n in m6-d m6-e; do grep -ao "step:.*" /tmp/s57/train_$n.log > $D/train_$n.log; done ;;
+  copy) copy_rows "sm6dgohml sm6egohml" "m6-d m6-e" ;;
   street)
     against $E smd2gohl sm6dgohml parallel; against $E smd2gohl sm6egohml parallel
     pooled smd2gohl_sm6dgohml_parallel smd2gohl_sm6egohml_parallel
