@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Session 60: addendum 91 (m6-d / m6-e: the shipped network fine-tuned on a steer-only lane-end DAgger round) against
 # the shipped stack's rows smd2gohl / smd2gohml (primary), the 3,000-step rows and session 57's stage (descriptive):
-# `analyse.sh copy`, `analyse.sh street`, `analyse.sh lot`. Output in analyse.out.
+# `analyse.sh copy`, `analyse.sh street`, `analyse.sh lot`; addendum 92's rows: `analyse.sh ensemble`. Output in analyse.out.
 cd /work/main && source .venv/bin/activate
 D=docs/results/round_steer_2026-12-25; E=docs/results/expert_limit_2026-12-24; V=docs/results/lane_close_2026-12-24
 T=docs/results/long_finetune_2026-12-24
@@ -20,4 +20,10 @@ case "$1" in
   lot)
     against $E smd2gohml sm6dgohml perpendicular; against $E smd2gohml sm6egohml perpendicular
     pooled smd2gohml_sm6dgohml_perpendicular smd2gohml_sm6egohml_perpendicular ;;
+  ensemble)  # addendum 92 (session 61): the shipped stack with m6-d / m6-e as a second member, street
+    copy_rows "e6dgohl e6egohl" ""
+    against $E smd2gohl e6dgohl parallel; against $E smd2gohl e6egohl parallel
+    against $D sm6dgohml e6dgohl parallel; against $D sm6egohml e6egohl parallel
+    failures $D/table_e6dgohl_parallel.json.gz $D/table_e6egohl_parallel.json.gz
+    starts5 $D/table_e6dgohl_parallel.json.gz $D/table_e6egohl_parallel.json.gz ;;
 esac
