@@ -1478,8 +1478,8 @@ class ParkformerPolicy(PreTrainedPolicy):
 
     def _steer_only_mask(self, batch: dict[str, Tensor], weight: Tensor) -> Tensor:
         """(B, L) {0, 1} mask of the control-token losses for ``steer_only_from_episode``: 1 everywhere for the
-        rows of earlier episodes; on the rows of that episode or later, 1 at the steer targets only (target position
-        p is a steer token where p % 3 == 1; the last position is EOS).
+        rows of earlier episodes; on the rows of that episode or later, 1 at the steer targets only (the target
+        positions where the tokenizer allows the steer ids).
 
         weight: (B, L) the per-token weights it multiplies (for its shape, device and dtype).
         """
@@ -1493,8 +1493,8 @@ class ParkformerPolicy(PreTrainedPolicy):
             raise ValueError(
                 f"'episode_index' has {episode.shape[0]} entries for a batch of {weight.shape[0]} samples"
             )
-        positions = torch.arange(weight.shape[1], device=weight.device)
-        steer = (positions % 3 == 1) & (positions < weight.shape[1] - 1)  # (L,)
+        tok = self.model.tokenizer
+        steer = tok.allowed[:, tok.offsets[1]].to(weight.device)  # (L,) the steer target positions
         late = episode >= self.config.steer_only_from_episode  # (B,)
         return torch.where(late[:, None], steer[None, :].to(weight.dtype), torch.ones_like(weight))
 
